@@ -1,0 +1,6 @@
+#[derive(clap::Subcommand)]
+pub enum BodyCommand {}
+
+pub fn run(command: BodyCommand) -> anyhow::Result<()> {
+    match command {}
+}

@@ -1,0 +1,57 @@
+//! `mannequin`: the program that wires body → animation → render / emitter.
+
+mod animate_cmd;
+mod body_cmd;
+mod emitter_cmd;
+mod render_cmd;
+mod view;
+
+use clap::{Parser, Subcommand};
+
+#[derive(Parser)]
+#[command(name = "mannequin", version, about = "An articulated human in frame-sequential stereo")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Print the animated pose of every frame as JSON Lines.
+    Animate(animate_cmd::AnimateArgs),
+    /// Body profiles: print the default, build one from stature, check a file.
+    #[command(subcommand)]
+    Body(body_cmd::BodyCommand),
+    /// Render frames of the animated body to PNG (headless, mono or stereo).
+    Render(render_cmd::RenderArgs),
+    /// Open the interactive stereo viewer.
+    View(view::ViewArgs),
+    /// Drive a shutter-glasses emitter over a serial port.
+    #[command(subcommand)]
+    Emitter(emitter_cmd::EmitterCommand),
+}
+
+fn main() -> std::process::ExitCode {
+    tracing_subscriber::fmt()
+        .with_writer(std::io::stderr)
+        .with_env_filter(
+            tracing_subscriber::EnvFilter::try_from_env("MANNEQUIN_LOG")
+                .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new("info")),
+        )
+        .init();
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Animate(args) => animate_cmd::run(args),
+        Command::Body(cmd) => body_cmd::run(cmd),
+        Command::Render(args) => render_cmd::run(args),
+        Command::View(args) => view::run(args),
+        Command::Emitter(cmd) => emitter_cmd::run(cmd),
+    };
+    match result {
+        Ok(()) => std::process::ExitCode::SUCCESS,
+        Err(error) => {
+            eprintln!("error: {error:#}");
+            std::process::ExitCode::FAILURE
+        }
+    }
+}

@@ -1,0 +1,6 @@
+#[derive(clap::Args)]
+pub struct RenderArgs {}
+
+pub fn run(_args: RenderArgs) -> anyhow::Result<()> {
+    anyhow::bail!("not built yet")
+}

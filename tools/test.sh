@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# Sets up a fresh Debian machine (Rust toolchain already there) and runs every test:
+# formatting, clippy, and the workspace's unit, integration and end-to-end tests on
+# Mesa lavapipe with the Khronos validation layer, windows under Xvfb.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+source tools/env.sh
+
+cargo fmt --all -- --check
+cargo clippy --workspace --all-targets --locked -- -D warnings
+cargo build --workspace --locked --bins
+# The end-to-end tests run the built binary; windows need a display, Xvfb gives one.
+xvfb-run --auto-servernum --server-args="-screen 0 1920x1080x24" \
+    cargo test --workspace --locked -- --test-threads=2
