@@ -1,0 +1,461 @@
+//! A named person: sizes and joint limits, saved as TOML.
+//!
+//! ```toml
+//! name = "Human Model"
+//!
+//! [size]              # the measures that were set; the rest follow their rules
+//! torso_height = 0.8
+//!
+//! [limits.l_hip]      # degrees, [min, max] per axis; any axis may be left out
+//! x = [-120.0, 30.0]
+//! clamped = false     # true: a hard bound; false: violations are only reported
+//! ```
+
+use crate::limits::{JointLimits, Range};
+use crate::size::{BodySize, Measure};
+use crate::skeleton::{Axis, Joint};
+use serde::Deserialize;
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use toml::Spanned;
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Profile {
+    pub name: String,
+    pub size: BodySize,
+    pub limits: JointLimits,
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum ProfileError {
+    #[error("{path}: cannot read: {source}")]
+    Read {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("{path}: cannot write: {source}")]
+    Write {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("{path}: {message}")]
+    Syntax { path: PathBuf, message: String },
+    #[error("{path}:{line}:{column}: {message}")]
+    Invalid {
+        path: PathBuf,
+        line: usize,
+        column: usize,
+        message: String,
+    },
+    #[error("{path}: {message}")]
+    Implausible { path: PathBuf, message: String },
+    #[error("stature must be a number of metres between 0.5 and 2.7, got {0}")]
+    Stature(f32),
+}
+
+/// Segment lengths as fractions of stature (Drillis & Contini, tabulated in Winter,
+/// *Biomechanics and Motor Control of Human Movement*).
+mod drillis_contini {
+    pub const UPPER_ARM: f32 = 0.186;
+    pub const FOREARM: f32 = 0.146;
+    pub const HAND: f32 = 0.108;
+    pub const THIGH: f32 = 0.245;
+    pub const SHANK: f32 = 0.246;
+    pub const FOOT_LENGTH: f32 = 0.152;
+    pub const FOOT_WIDTH: f32 = 0.055;
+    pub const ANKLE_HEIGHT: f32 = 0.039;
+    pub const SHOULDER_HEIGHT: f32 = 0.818;
+    pub const SHOULDER_WIDTH: f32 = 0.259;
+    pub const HIP_WIDTH: f32 = 0.191;
+    pub const HEAD_WIDTH: f32 = 0.087;
+}
+
+impl Default for Profile {
+    fn default() -> Self {
+        Profile {
+            name: "Human Model".into(),
+            size: BodySize::default(),
+            limits: JointLimits::default(),
+        }
+    }
+}
+
+impl Profile {
+    /// A person of the given stature in metres, segment lengths from the Drillis–Contini
+    /// fractions. Joint radii, widths and depths (which the table does not give) are our own
+    /// plausible fractions of stature.
+    pub fn from_stature(stature: f32, name: &str) -> Result<Profile, ProfileError> {
+        if !(stature.is_finite() && (0.5..=2.7).contains(&stature)) {
+            return Err(ProfileError::Stature(stature));
+        }
+        use drillis_contini as dc;
+        let h = stature;
+        let up_arm_joint = 0.025 * h;
+        let lo_arm_joint = 0.02 * h;
+        let hand_joint = 0.015 * h;
+        let leg_joint = 0.03 * h;
+        let foot_joint = dc::ANKLE_HEIGHT * h / 3.0; // the ankle sphere + a foot twice its radius
+        let torso_joint = 0.02 * h;
+        let head_joint = 0.02 * h;
+        let base_height = 0.06 * h;
+        let hand = dc::HAND * h;
+        let values = [
+            (Measure::FootJointSize, foot_joint),
+            (Measure::FootHeight, 2.0 * foot_joint),
+            (Measure::FootWidth, dc::FOOT_WIDTH * h),
+            (Measure::Foot, dc::FOOT_LENGTH * h),
+            (Measure::UpArmJointSize, up_arm_joint),
+            (
+                Measure::UpArmHeight,
+                dc::UPPER_ARM * h - up_arm_joint - lo_arm_joint,
+            ),
+            (Measure::UpArmWidth, 0.05 * h),
+            (Measure::LoArmJointSize, lo_arm_joint),
+            (
+                Measure::LoArmHeight,
+                dc::FOREARM * h - lo_arm_joint - hand_joint,
+            ),
+            (Measure::LoArmWidth, 0.04 * h),
+            (Measure::HandJointSize, hand_joint),
+            (Measure::HandHeight, 0.6 * hand),
+            (Measure::FingerSize, 0.4 * hand),
+            (Measure::Hand, hand),
+            (Measure::HandWidth, 0.05 * h),
+            (Measure::TorsoJointSize, torso_joint),
+            // Shoulder joints sit the shoulder width apart.
+            (
+                Measure::TorsoWidth,
+                dc::SHOULDER_WIDTH * h - 2.0 * up_arm_joint,
+            ),
+            // Hip centre (at hip height) up to the shoulder joint spans the trunk.
+            (
+                Measure::TorsoHeight,
+                (dc::SHOULDER_HEIGHT - (dc::ANKLE_HEIGHT + dc::SHANK + dc::THIGH)) * h
+                    - leg_joint
+                    - base_height
+                    - 2.0 * torso_joint
+                    + up_arm_joint,
+            ),
+            (Measure::Torso, 0.11 * h),
+            (Measure::BaseWidth, dc::HIP_WIDTH * h),
+            (Measure::BaseHeight, base_height),
+            (Measure::UpLegJointSize, leg_joint),
+            (Measure::UpLegHeight, dc::THIGH * h - 2.0 * leg_joint),
+            (Measure::UpLegWidth, 0.09 * h),
+            (Measure::LoLegJointSize, leg_joint),
+            (Measure::LoLegHeight, dc::SHANK * h - leg_joint - foot_joint),
+            (Measure::LoLegWidth, 0.06 * h),
+            (Measure::HeadJointSize, head_joint),
+            // The rest of the stature above the top of the torso.
+            (
+                Measure::HeadHeight,
+                (1.0 - dc::SHOULDER_HEIGHT) * h - up_arm_joint - 2.0 * head_joint,
+            ),
+            (Measure::HeadWidth, dc::HEAD_WIDTH * h),
+        ];
+        let mut size = BodySize::default();
+        for (measure, value) in values {
+            size.set(measure, value)
+                .map_err(|e| ProfileError::Implausible {
+                    path: PathBuf::from("<from stature>"),
+                    message: e.to_string(),
+                })?;
+        }
+        Ok(Profile {
+            name: name.to_string(),
+            size,
+            limits: JointLimits::default(),
+        })
+    }
+
+    pub fn load(path: &Path) -> Result<Profile, ProfileError> {
+        let text = std::fs::read_to_string(path).map_err(|source| ProfileError::Read {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Profile::parse(&text, path)
+    }
+
+    /// Parses profile TOML; `path` names the source in errors.
+    pub fn parse(text: &str, path: &Path) -> Result<Profile, ProfileError> {
+        let file: ProfileFile = toml::from_str(text).map_err(|e| ProfileError::Syntax {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        })?;
+        let invalid = |span: std::ops::Range<usize>, message: String| {
+            let (line, column) = line_column(text, span.start);
+            ProfileError::Invalid {
+                path: path.to_path_buf(),
+                line,
+                column,
+                message,
+            }
+        };
+        let name = file.name.unwrap_or_else(|| Profile::default().name);
+        let mut size = BodySize::default();
+        for (key, value) in &file.size {
+            let measure = Measure::from_name(key.get_ref()).ok_or_else(|| {
+                invalid(
+                    key.span(),
+                    format!(
+                        "unknown measure `{}`; expected one of: {}",
+                        key.get_ref(),
+                        measure_names()
+                    ),
+                )
+            })?;
+            size.set(measure, *value.get_ref())
+                .map_err(|e| invalid(value.span(), e.to_string()))?;
+        }
+        let mut limits = JointLimits::default();
+        for (key, limit) in &file.limits {
+            let joint = Joint::from_name(key.get_ref()).ok_or_else(|| {
+                invalid(
+                    key.span(),
+                    format!(
+                        "unknown joint `{}`; expected one of: {}",
+                        key.get_ref(),
+                        joint_names()
+                    ),
+                )
+            })?;
+            let target = limits.get_mut(joint);
+            for (axis, range) in [
+                (Axis::X, &limit.x),
+                (Axis::Y, &limit.y),
+                (Axis::Z, &limit.z),
+            ] {
+                if let Some(range) = range {
+                    let [min, max] = *range.get_ref();
+                    if !(min.is_finite()
+                        && max.is_finite()
+                        && min <= max
+                        && min >= -360.0
+                        && max <= 360.0)
+                    {
+                        return Err(invalid(
+                            range.span(),
+                            format!("{} {}: expected [min, max] with finite -360 <= min <= max <= 360, got [{min}, {max}]", joint.name(), axis.name()),
+                        ));
+                    }
+                    target.axes[axis.index()] = Range::new(min, max);
+                }
+            }
+            if let Some(clamped) = limit.clamped {
+                target.clamped = clamped;
+            }
+        }
+        let profile = Profile { name, size, limits };
+        profile
+            .check_plausible()
+            .map_err(|message| ProfileError::Implausible {
+                path: path.to_path_buf(),
+                message,
+            })?;
+        Ok(profile)
+    }
+
+    /// Proportions a person can have: every measure within a factor of the torso height.
+    pub fn check_plausible(&self) -> Result<(), String> {
+        if self.name.trim().is_empty() || self.name.chars().count() > 100 {
+            return Err("the name must have 1 to 100 characters".into());
+        }
+        let torso = self.size.get(Measure::TorsoHeight);
+        for measure in Measure::ALL {
+            let value = self.size.get(measure);
+            if !(value >= torso / 40.0 && value <= torso * 4.0) {
+                return Err(format!(
+                    "{measure} = {value} is implausible next to torso_height = {torso}: expected between {} and {}",
+                    torso / 40.0,
+                    torso * 4.0
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    pub fn to_toml(&self) -> String {
+        let mut out = String::new();
+        let _ = writeln!(
+            out,
+            "# Mannequin body profile. Measures not listed follow the seed's rules."
+        );
+        let _ = writeln!(out, "name = {}", toml::Value::String(self.name.clone()));
+        let _ = writeln!(out, "\n[size]");
+        for (measure, value) in self.size.set_measures() {
+            let _ = writeln!(out, "{} = {value:?}", measure.name());
+        }
+        for joint in Joint::ALL {
+            let limit = self.limits.get(joint);
+            let _ = writeln!(out, "\n[limits.{}]", joint.name());
+            for axis in Axis::ALL {
+                let range = limit.range(axis);
+                let _ = writeln!(out, "{} = [{:?}, {:?}]", axis.name(), range.min, range.max);
+            }
+            let _ = writeln!(out, "clamped = {}", limit.clamped);
+        }
+        out
+    }
+
+    /// Writes the profile to `path` atomically (a temporary file beside it, then a rename), so a
+    /// failed save never leaves a half-written profile.
+    pub fn save(&self, path: &Path) -> Result<(), ProfileError> {
+        let write_error = |source| ProfileError::Write {
+            path: path.to_path_buf(),
+            source,
+        };
+        let dir = path
+            .parent()
+            .filter(|d| !d.as_os_str().is_empty())
+            .unwrap_or(Path::new("."));
+        let file_name = path.file_name().ok_or_else(|| {
+            write_error(std::io::Error::new(
+                std::io::ErrorKind::InvalidInput,
+                "not a file name",
+            ))
+        })?;
+        let temp = dir.join(format!(
+            ".{}.tmp{}",
+            file_name.to_string_lossy(),
+            std::process::id()
+        ));
+        std::fs::write(&temp, self.to_toml()).map_err(write_error)?;
+        std::fs::rename(&temp, path).map_err(|e| {
+            let _ = std::fs::remove_file(&temp);
+            write_error(e)
+        })
+    }
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ProfileFile {
+    name: Option<String>,
+    #[serde(default)]
+    size: BTreeMap<Spanned<String>, Spanned<f32>>,
+    #[serde(default)]
+    limits: BTreeMap<Spanned<String>, LimitFile>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct LimitFile {
+    x: Option<Spanned<[f32; 2]>>,
+    y: Option<Spanned<[f32; 2]>>,
+    z: Option<Spanned<[f32; 2]>>,
+    clamped: Option<bool>,
+}
+
+/// 1-based line and column of a byte offset.
+fn line_column(text: &str, offset: usize) -> (usize, usize) {
+    let before = &text[..offset.min(text.len())];
+    let line = before.matches('\n').count() + 1;
+    let column = before
+        .rfind('\n')
+        .map_or(before.len(), |nl| before.len() - nl - 1)
+        + 1;
+    (line, column)
+}
+
+fn measure_names() -> String {
+    Measure::ALL
+        .iter()
+        .filter(|m| m.settable())
+        .map(|m| m.name())
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+fn joint_names() -> String {
+    Joint::ALL
+        .iter()
+        .map(|j| j.name())
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Body;
+
+    fn parse(text: &str) -> Result<Profile, ProfileError> {
+        Profile::parse(text, Path::new("person.toml"))
+    }
+
+    #[test]
+    fn default_round_trips_through_toml() {
+        let profile = Profile::default();
+        assert_eq!(parse(&profile.to_toml()).unwrap(), profile);
+    }
+
+    #[test]
+    fn stature_profile_round_trips_and_stands_at_its_stature() {
+        let profile = Profile::from_stature(1.75, "Alex").unwrap();
+        let reloaded = parse(&profile.to_toml()).unwrap();
+        assert_eq!(reloaded, profile);
+        let height = Body::new(profile.size.clone()).standing_height();
+        assert!((height - 1.75).abs() < 0.0175, "standing height {height}");
+    }
+
+    #[test]
+    fn save_writes_atomically_and_reloads() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("me.toml");
+        let mut profile = Profile::from_stature(1.6, "Sam").unwrap();
+        profile.limits.get_mut(Joint::LKnee).clamped = true;
+        profile.save(&path).unwrap();
+        assert_eq!(Profile::load(&path).unwrap(), profile);
+        assert_eq!(
+            std::fs::read_dir(dir.path()).unwrap().count(),
+            1,
+            "no temporary file left"
+        );
+    }
+
+    #[test]
+    fn errors_name_the_line_and_what_was_expected() {
+        let error = parse("name = \"x\"\n[size]\ntorso_hieght = 0.8\n")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            error.starts_with("person.toml:3:1: unknown measure `torso_hieght`"),
+            "{error}"
+        );
+        let error = parse("[size]\n\nfoot = -0.3\n").unwrap_err().to_string();
+        assert!(
+            error.starts_with("person.toml:3:8:") && error.contains("greater than 0"),
+            "{error}"
+        );
+        let error = parse("[size]\nfoot = nan\n").unwrap_err().to_string();
+        assert!(error.contains("person.toml:2:8:"), "{error}");
+        let error = parse("[limits.l_knee]\nx = [10.0, -5.0]\n")
+            .unwrap_err()
+            .to_string();
+        assert!(error.starts_with("person.toml:2:5: l_knee x"), "{error}");
+        let error = parse("[size]\nfoot = 12.0\n").unwrap_err().to_string();
+        assert!(error.contains("implausible"), "{error}");
+        let error = parse("[size\n").unwrap_err().to_string();
+        assert!(error.contains("line 1"), "{error}");
+        assert!(parse("nmae = \"x\"\n").is_err());
+    }
+
+    #[test]
+    fn limits_in_the_profile_override_defaults() {
+        let profile = parse("[limits.l_hip]\nx = [-100.0, 40.0]\nclamped = true\n").unwrap();
+        let hip = profile.limits.get(Joint::LHip);
+        assert_eq!(hip.range(Axis::X), Range::new(-100.0, 40.0));
+        assert!(hip.clamped);
+        assert_eq!(
+            hip.range(Axis::Z),
+            JointLimits::default().get(Joint::LHip).range(Axis::Z)
+        );
+    }
+
+    #[test]
+    fn stature_out_of_range_is_refused() {
+        assert!(Profile::from_stature(0.1, "x").is_err());
+        assert!(Profile::from_stature(f32::NAN, "x").is_err());
+    }
+}

@@ -1,0 +1,379 @@
+//! The seed's 31 body measures (`CBodySize`), which of them a person sets and how the others
+//! follow. A measure is either *set* (stored in the profile) or *derived* by the rule below from
+//! the others; setting one re-derives everything that depends on it, so the body never jumps
+//! (the seed forgot to update LEG_HEIGHT after its size dialog).
+
+use std::fmt;
+
+/// One of the 31 measures, named as in the seed (lower case).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Measure {
+    FootJointSize,
+    FootHeight,
+    FootWidth,
+    Foot,
+    UpArmHeight,
+    UpArmWidth,
+    UpArmJointSize,
+    LoArmHeight,
+    LoArmWidth,
+    LoArmJointSize,
+    HandHeight,
+    HandWidth,
+    Hand,
+    FingerSize,
+    TorsoWidth,
+    TorsoHeight,
+    Torso,
+    HeadWidth,
+    HeadHeight,
+    HeadJointSize,
+    BaseWidth,
+    BaseHeight,
+    UpLegHeight,
+    UpLegJointSize,
+    UpLegWidth,
+    LoLegHeight,
+    LoLegWidth,
+    LoLegJointSize,
+    LegHeight,
+    TorsoJointSize,
+    HandJointSize,
+}
+
+pub const MEASURE_COUNT: usize = 31;
+
+use Measure as M;
+
+impl Measure {
+    pub const ALL: [Measure; MEASURE_COUNT] = [
+        M::FootJointSize,
+        M::FootHeight,
+        M::FootWidth,
+        M::Foot,
+        M::UpArmHeight,
+        M::UpArmWidth,
+        M::UpArmJointSize,
+        M::LoArmHeight,
+        M::LoArmWidth,
+        M::LoArmJointSize,
+        M::HandHeight,
+        M::HandWidth,
+        M::Hand,
+        M::FingerSize,
+        M::TorsoWidth,
+        M::TorsoHeight,
+        M::Torso,
+        M::HeadWidth,
+        M::HeadHeight,
+        M::HeadJointSize,
+        M::BaseWidth,
+        M::BaseHeight,
+        M::UpLegHeight,
+        M::UpLegJointSize,
+        M::UpLegWidth,
+        M::LoLegHeight,
+        M::LoLegWidth,
+        M::LoLegJointSize,
+        M::LegHeight,
+        M::TorsoJointSize,
+        M::HandJointSize,
+    ];
+
+    /// The measures of the seed's size dialog (Figure 34): always set, never derived.
+    pub const DIALOG: [Measure; 14] = [
+        M::TorsoHeight,
+        M::TorsoWidth,
+        M::UpArmHeight,
+        M::UpArmWidth,
+        M::LoArmHeight,
+        M::LoArmWidth,
+        M::BaseWidth,
+        M::BaseHeight,
+        M::UpLegHeight,
+        M::UpLegWidth,
+        M::LoLegHeight,
+        M::LoLegWidth,
+        M::HeadHeight,
+        M::HeadWidth,
+    ];
+
+    pub fn index(self) -> usize {
+        self as usize
+    }
+
+    pub fn name(self) -> &'static str {
+        const NAMES: [&str; MEASURE_COUNT] = [
+            "foot_joint_size",
+            "foot_height",
+            "foot_width",
+            "foot",
+            "up_arm_height",
+            "up_arm_width",
+            "up_arm_joint_size",
+            "lo_arm_height",
+            "lo_arm_width",
+            "lo_arm_joint_size",
+            "hand_height",
+            "hand_width",
+            "hand",
+            "finger_size",
+            "torso_width",
+            "torso_height",
+            "torso",
+            "head_width",
+            "head_height",
+            "head_joint_size",
+            "base_width",
+            "base_height",
+            "up_leg_height",
+            "up_leg_joint_size",
+            "up_leg_width",
+            "lo_leg_height",
+            "lo_leg_width",
+            "lo_leg_joint_size",
+            "leg_height",
+            "torso_joint_size",
+            "hand_joint_size",
+        ];
+        NAMES[self.index()]
+    }
+
+    pub fn from_name(name: &str) -> Option<Measure> {
+        Measure::ALL.into_iter().find(|m| m.name() == name)
+    }
+
+    /// Whether a profile may set this measure. LEG_HEIGHT is a sum of others, never set.
+    pub fn settable(self) -> bool {
+        self != M::LegHeight
+    }
+
+    /// The default value of a measure nobody set, from the ones it depends on. `None` for the
+    /// dialog's measures, which have no rule.
+    fn derive(self, v: &[f32; MEASURE_COUNT]) -> Option<f32> {
+        let g = |m: Measure| v[m.index()];
+        let t = g(M::TorsoHeight);
+        Some(match self {
+            // The seed's rules (chapter 4).
+            M::FootJointSize => 0.0625 * t,
+            M::FootHeight => 2.0 * g(M::FootJointSize),
+            M::FootWidth => g(M::LoLegWidth),
+            M::Foot => 2.0 * g(M::FootWidth),
+            M::UpLegJointSize => 0.125 * t,
+            M::LoLegJointSize => g(M::UpLegJointSize),
+            M::LegHeight => {
+                g(M::UpLegHeight)
+                    + g(M::LoLegHeight)
+                    + g(M::FootHeight)
+                    + 2.0 * (g(M::FootJointSize) + g(M::UpLegJointSize) + g(M::LoLegJointSize))
+            }
+            M::Torso => g(M::TorsoWidth) / 3.0,
+            // Ours, where the seed leaves the value open (documented in docs/ARCHITECTURE.md).
+            M::UpArmJointSize => g(M::UpArmWidth) / 2.0,
+            M::LoArmJointSize => g(M::LoArmWidth) / 2.0,
+            M::HandJointSize => 0.0625 * t,
+            M::HandWidth => g(M::LoArmWidth),
+            M::HandHeight => 0.3 * g(M::LoArmHeight),
+            M::FingerSize => 0.2 * g(M::LoArmHeight),
+            M::Hand => g(M::HandHeight) + g(M::FingerSize),
+            M::HeadJointSize => 0.0625 * t,
+            M::TorsoJointSize => 0.0625 * t,
+            _ => return None,
+        })
+    }
+}
+
+/// Derived measures in an order where each comes after everything its rule reads.
+const DERIVATION_ORDER: [Measure; 17] = [
+    M::FootJointSize,
+    M::FootHeight,
+    M::FootWidth,
+    M::Foot,
+    M::UpLegJointSize,
+    M::LoLegJointSize,
+    M::LegHeight,
+    M::Torso,
+    M::UpArmJointSize,
+    M::LoArmJointSize,
+    M::HandJointSize,
+    M::HandWidth,
+    M::HandHeight,
+    M::FingerSize,
+    M::Hand,
+    M::HeadJointSize,
+    M::TorsoJointSize,
+];
+
+impl fmt::Display for Measure {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// All 31 measures of one person, with a record of which were set.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BodySize {
+    values: [f32; MEASURE_COUNT],
+    set: [bool; MEASURE_COUNT],
+}
+
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum SizeError {
+    #[error("{0} is always derived from the other leg measures and cannot be set")]
+    NotSettable(Measure),
+    #[error("{measure} must be a finite number greater than 0, got {value}")]
+    NotPositive { measure: Measure, value: f32 },
+}
+
+impl Default for BodySize {
+    /// The seed's size dialog defaults (Figure 34), model units; the head width is the
+    /// dialog's 0.279.
+    fn default() -> Self {
+        let mut size = BodySize {
+            values: [0.0; MEASURE_COUNT],
+            set: [false; MEASURE_COUNT],
+        };
+        for (measure, value) in [
+            (M::TorsoHeight, 0.8),
+            (M::TorsoWidth, 0.6),
+            (M::UpArmHeight, 0.4),
+            (M::UpArmWidth, 0.15),
+            (M::LoArmHeight, 0.4),
+            (M::LoArmWidth, 0.15),
+            (M::BaseWidth, 0.6),
+            (M::BaseHeight, 0.2),
+            (M::UpLegHeight, 0.48),
+            (M::UpLegWidth, 0.2),
+            (M::LoLegHeight, 0.436364),
+            (M::LoLegWidth, 0.2),
+            (M::HeadHeight, 0.3),
+            (M::HeadWidth, 0.279),
+        ] {
+            size.values[measure.index()] = value;
+            size.set[measure.index()] = true;
+        }
+        size.rederive();
+        size
+    }
+}
+
+impl BodySize {
+    pub fn get(&self, measure: Measure) -> f32 {
+        self.values[measure.index()]
+    }
+
+    pub fn is_set(&self, measure: Measure) -> bool {
+        self.set[measure.index()]
+    }
+
+    /// Sets a measure and re-derives every measure that was not set.
+    pub fn set(&mut self, measure: Measure, value: f32) -> Result<(), SizeError> {
+        if !measure.settable() {
+            return Err(SizeError::NotSettable(measure));
+        }
+        if !(value.is_finite() && value > 0.0) {
+            return Err(SizeError::NotPositive { measure, value });
+        }
+        self.values[measure.index()] = value;
+        self.set[measure.index()] = true;
+        self.rederive();
+        Ok(())
+    }
+
+    /// Lets a measure follow its rule again. The dialog's measures keep their value.
+    pub fn unset(&mut self, measure: Measure) {
+        if !Measure::DIALOG.contains(&measure) {
+            self.set[measure.index()] = false;
+            self.rederive();
+        }
+    }
+
+    /// The measures that were set, in the seed's order.
+    pub fn set_measures(&self) -> impl Iterator<Item = (Measure, f32)> + '_ {
+        Measure::ALL
+            .into_iter()
+            .filter(|m| self.is_set(*m))
+            .map(|m| (m, self.get(m)))
+    }
+
+    fn rederive(&mut self) {
+        for measure in DERIVATION_ORDER {
+            if !self.set[measure.index()] {
+                if let Some(value) = measure.derive(&self.values) {
+                    self.values[measure.index()] = value;
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_follow_the_seed() {
+        let size = BodySize::default();
+        assert_eq!(size.get(M::TorsoHeight), 0.8);
+        assert_eq!(size.get(M::FootJointSize), 0.05);
+        assert_eq!(size.get(M::FootHeight), 0.1);
+        assert_eq!(size.get(M::FootWidth), 0.2);
+        assert_eq!(size.get(M::Foot), 0.4);
+        assert_eq!(size.get(M::UpLegJointSize), 0.1);
+        assert_eq!(size.get(M::Torso), 0.2);
+        let leg = 0.48 + 0.436364 + 0.1 + 2.0 * (0.05 + 0.1 + 0.1);
+        assert!((size.get(M::LegHeight) - leg).abs() < 1e-6);
+        assert_eq!(size.set_measures().count(), 14);
+    }
+
+    #[test]
+    fn every_derived_measure_has_a_rule_and_every_rule_is_ordered() {
+        for measure in Measure::ALL {
+            let dialog = Measure::DIALOG.contains(&measure);
+            let has_rule = measure.derive(&[1.0; MEASURE_COUNT]).is_some();
+            assert_eq!(has_rule, !dialog, "{measure}");
+            assert_eq!(DERIVATION_ORDER.contains(&measure), has_rule, "{measure}");
+        }
+    }
+
+    #[test]
+    fn changing_a_measure_rederives_its_dependants() {
+        let mut size = BodySize::default();
+        size.set(M::UpLegHeight, 0.6).unwrap();
+        let leg = 0.6 + 0.436364 + 0.1 + 2.0 * (0.05 + 0.1 + 0.1);
+        assert!((size.get(M::LegHeight) - leg).abs() < 1e-6);
+        size.set(M::TorsoHeight, 1.6).unwrap();
+        assert_eq!(size.get(M::FootJointSize), 0.1);
+        assert_eq!(size.get(M::FootHeight), 0.2);
+        assert_eq!(size.get(M::UpLegJointSize), 0.2);
+        assert!(size.get(M::LegHeight) > leg);
+    }
+
+    #[test]
+    fn a_set_measure_stops_following_its_rule_until_unset() {
+        let mut size = BodySize::default();
+        size.set(M::FootJointSize, 0.07).unwrap();
+        size.set(M::TorsoHeight, 1.6).unwrap();
+        assert_eq!(size.get(M::FootJointSize), 0.07);
+        assert_eq!(size.get(M::FootHeight), 0.14);
+        size.unset(M::FootJointSize);
+        assert_eq!(size.get(M::FootJointSize), 0.1);
+    }
+
+    #[test]
+    fn bad_values_are_refused() {
+        let mut size = BodySize::default();
+        assert!(size.set(M::LegHeight, 1.0).is_err());
+        assert!(size.set(M::Foot, f32::NAN).is_err());
+        assert!(size.set(M::Foot, -1.0).is_err());
+        assert!(size.set(M::Foot, 0.0).is_err());
+        assert_eq!(size, BodySize::default());
+    }
+
+    #[test]
+    fn names_round_trip() {
+        for m in Measure::ALL {
+            assert_eq!(Measure::from_name(m.name()), Some(m));
+        }
+    }
+}
