@@ -1,0 +1,217 @@
+//! A keyframe clip: absolute poses at times, played once or looped, linearly interpolated.
+
+use body::{Axis, Part, Pose};
+
+/// Clip time is in seconds. The seed's walk spends one second per key interval, so sampling N
+/// frames per second gives the seed's N frames between keyframes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Keyframe {
+    pub time: f32,
+    pub pose: Pose,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Repeat {
+    /// Played once; held at the last key afterwards.
+    Once,
+    /// Periodic: the last key closes the cycle, and its time is the period.
+    Loop,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Clip {
+    pub name: String,
+    pub repeat: Repeat,
+    /// At least two keys (one for a still pose played once), times strictly increasing.
+    pub keys: Vec<Keyframe>,
+}
+
+/// Where a looping clip fails to return to its start: the largest gap between its last and
+/// first key.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ClosureGap {
+    pub part: Part,
+    pub axis: Axis,
+    pub start: f32,
+    pub end: f32,
+}
+
+impl std::fmt::Display for ClosureGap {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "the cycle does not return to its start: {} {} starts at {}° and ends at {}°",
+            self.part.column_name(),
+            self.axis.name(),
+            self.start,
+            self.end
+        )
+    }
+}
+
+impl Clip {
+    pub fn start(&self) -> f32 {
+        self.keys.first().map_or(0.0, |k| k.time)
+    }
+
+    /// Length in seconds: one period for a loop.
+    pub fn duration(&self) -> f32 {
+        self.keys.last().map_or(0.0, |k| k.time) - self.start()
+    }
+
+    /// The frames to output for `cycles` plays at `frames_per_second`: a whole number of frames
+    /// per period for a loop (the frame after the last is the next cycle's first); for a clip
+    /// played once, every frame from its start to its end inclusive.
+    pub fn frame_count(&self, frames_per_second: u32, cycles: u32) -> u64 {
+        let per_play = (f64::from(self.duration()) * f64::from(frames_per_second)).round() as u64;
+        match self.repeat {
+            Repeat::Loop => per_play.max(1) * u64::from(cycles),
+            Repeat::Once => per_play + 1,
+        }
+    }
+
+    /// The time of a frame, computed from the count (never accumulated).
+    pub fn frame_time(&self, frame: u64, frames_per_second: u32) -> f32 {
+        (self.start() as f64 + frame as f64 / f64::from(frames_per_second)) as f32
+    }
+
+    /// The pose of a frame. A loop with a whole number of frames per period reduces the frame
+    /// count first, so every cycle gives the very same poses.
+    pub fn sample_frame(&self, frame: u64, frames_per_second: u32) -> Pose {
+        let per_period = f64::from(self.duration()) * f64::from(frames_per_second);
+        let frame = if self.repeat == Repeat::Loop && per_period >= 1.0 && per_period.fract() == 0.0
+        {
+            frame % per_period as u64
+        } else {
+            frame
+        };
+        self.sample(self.frame_time(frame, frames_per_second))
+    }
+
+    /// The pose at time `t`, linearly interpolated between the keys around it.
+    pub fn sample(&self, t: f32) -> Pose {
+        let (first, last) = match (self.keys.first(), self.keys.last()) {
+            (Some(first), Some(last)) => (first, last),
+            _ => return Pose::default(),
+        };
+        let t = match self.repeat {
+            Repeat::Loop if self.duration() > 0.0 => {
+                first.time + (t - first.time).rem_euclid(self.duration())
+            }
+            _ => t.clamp(first.time, last.time),
+        };
+        let after = self.keys.partition_point(|k| k.time <= t);
+        if after == 0 {
+            return first.pose;
+        }
+        if after == self.keys.len() {
+            return last.pose;
+        }
+        let (a, b) = (&self.keys[after - 1], &self.keys[after]);
+        let u = (t - a.time) / (b.time - a.time);
+        let mut pose = a.pose;
+        for (out, (from, to)) in pose
+            .rotations
+            .iter_mut()
+            .zip(a.pose.rotations.iter().zip(&b.pose.rotations))
+        {
+            *out = *from + (*to - *from) * u;
+        }
+        pose
+    }
+
+    /// For a loop, the largest difference between its last and first key beyond 1e-4°.
+    pub fn closure_gap(&self) -> Option<ClosureGap> {
+        if self.repeat != Repeat::Loop {
+            return None;
+        }
+        let (first, last) = (self.keys.first()?, self.keys.last()?);
+        let mut worst: Option<(f32, ClosureGap)> = None;
+        for part in Part::ALL {
+            for axis in Axis::ALL {
+                let (start, end) = (first.pose.angle(part, axis), last.pose.angle(part, axis));
+                let gap = (end - start).abs();
+                if gap > 1e-4 && worst.is_none_or(|(w, _)| gap > w) {
+                    worst = Some((
+                        gap,
+                        ClosureGap {
+                            part,
+                            axis,
+                            start,
+                            end,
+                        },
+                    ));
+                }
+            }
+        }
+        worst.map(|(_, gap)| gap)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::seed_data::SeedWalk;
+
+    fn walk() -> Clip {
+        SeedWalk::builtin().to_clip("walk")
+    }
+
+    #[test]
+    fn seed_walk_angles_at_key_frames() {
+        let clip = walk();
+        let angle = |frame, part| clip.sample_frame(frame, 20).angle(part, Axis::X);
+        assert_eq!(angle(0, Part::LUpperLeg), -30.0);
+        assert_eq!(angle(20, Part::LUpperLeg), -15.0);
+        assert_eq!(angle(40, Part::RLowerLeg), 90.0);
+        assert_eq!(angle(10, Part::LUpperLeg), -22.5);
+        assert_eq!(clip.frame_count(20, 1), 160);
+        assert_eq!(clip.frame_count(20, 3), 480);
+    }
+
+    #[test]
+    fn the_cycle_closes_and_repeats() {
+        let clip = walk();
+        assert_eq!(clip.closure_gap(), None);
+        for frame in 0..160 {
+            assert_eq!(
+                clip.sample_frame(frame, 20),
+                clip.sample_frame(frame + 160, 20),
+                "frame {frame}"
+            );
+        }
+        assert_eq!(clip.sample_frame(160, 20), clip.sample_frame(0, 20));
+    }
+
+    #[test]
+    fn more_frames_per_interval_sample_the_same_keys() {
+        let clip = walk();
+        for key in 0..8u64 {
+            assert_eq!(
+                clip.sample_frame(key * 20, 20),
+                clip.sample_frame(key * 22, 22)
+            );
+        }
+    }
+
+    #[test]
+    fn a_clip_played_once_holds_its_ends() {
+        let mut clip = walk();
+        clip.repeat = Repeat::Once;
+        assert_eq!(clip.sample(-1.0), clip.keys[0].pose);
+        assert_eq!(clip.sample(100.0), clip.keys[8].pose);
+        assert_eq!(clip.frame_count(20, 5), 161);
+    }
+
+    #[test]
+    fn closure_gap_names_the_worst_joint() {
+        let mut clip = walk();
+        clip.keys[8].pose.set_angle(Part::RLowerLeg, Axis::X, 25.0);
+        let gap = clip.closure_gap().unwrap();
+        assert_eq!(
+            (gap.part, gap.axis, gap.end),
+            (Part::RLowerLeg, Axis::X, 25.0)
+        );
+        assert!(gap.to_string().contains("r_loleg x"));
+    }
+}
