@@ -125,10 +125,13 @@ impl Body {
             out.parts[i] = parent * local;
         }
         out.primitives.clear();
-        let mut lowest = f32::MAX;
-        for primitive in &self.primitives {
+        let (mut lowest, mut lowest_index) = (f32::MAX, 0);
+        for (index, primitive) in self.primitives.iter().enumerate() {
             let transform = out.parts[primitive.part.index()] * primitive.local;
-            lowest = lowest.min(lowest_point(primitive.shape, &transform));
+            let bottom = lowest_point(primitive.shape, &transform);
+            if bottom < lowest {
+                (lowest, lowest_index) = (bottom, index);
+            }
             out.primitives.push(PosedPrimitive {
                 part: primitive.part,
                 shape: primitive.shape,
@@ -143,11 +146,11 @@ impl Body {
             primitive.transform.translation += lift;
         }
         out.base_y = out.parts[Part::Base.index()].translation.y - self.standing_base_height;
+        // Measured again on the lowest primitive after the lift, not assumed to be 0.
         out.min_y = out
             .primitives
-            .iter()
-            .map(|p| lowest_point(p.shape, &p.transform))
-            .fold(f32::MAX, f32::min);
+            .get(lowest_index)
+            .map_or(0.0, |p| lowest_point(p.shape, &p.transform));
     }
 }
 
