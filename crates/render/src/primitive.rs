@@ -1,0 +1,156 @@
+//! What the renderer draws: a list of solid primitives and an optional floor. It knows
+//! nothing about bodies.
+
+use glam::{Mat4, Vec3};
+
+use crate::stereo::DepthRange;
+
+/// A unit shape: the cube [-1, 1]³ or the sphere of radius 1 about the origin.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Shape {
+    Box,
+    Sphere,
+}
+
+/// One shape placed in the world.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Primitive {
+    pub shape: Shape,
+    /// Maps the unit shape into world space.
+    pub transform: Mat4,
+    /// Linear RGBA (not sRGB); alpha is ignored (everything is opaque).
+    pub color: [f32; 4],
+}
+
+/// A square floor whose top face is the plane y = 0, centred under the origin.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Floor {
+    /// Half the side of the square, world units.
+    pub half_extent: f32,
+    /// Linear RGBA.
+    pub color: [f32; 4],
+    /// Side of a checker cell, world units (0 = plain).
+    pub checker: f32,
+}
+
+impl Default for Floor {
+    fn default() -> Self {
+        Floor {
+            half_extent: 3.0,
+            color: [0.45, 0.45, 0.45, 1.0],
+            checker: 0.5,
+        }
+    }
+}
+
+/// Thickness of the floor slab below y = 0, so it is solid from any side.
+const FLOOR_THICKNESS: f32 = 0.05;
+
+impl Floor {
+    /// The floor as a box primitive.
+    pub fn primitive(&self) -> Primitive {
+        Primitive {
+            shape: Shape::Box,
+            transform: Mat4::from_translation(Vec3::new(0.0, -FLOOR_THICKNESS * 0.5, 0.0))
+                * Mat4::from_scale(Vec3::new(
+                    self.half_extent,
+                    FLOOR_THICKNESS * 0.5,
+                    self.half_extent,
+                )),
+            color: self.color,
+        }
+    }
+}
+
+/// Everything drawn in one image.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scene {
+    pub primitives: Vec<Primitive>,
+    pub floor: Option<Floor>,
+    /// Linear RGBA clear colour. The seed used a dark grey rather than black: less ghosting.
+    pub background: [f32; 4],
+}
+
+impl Default for Scene {
+    fn default() -> Self {
+        Scene {
+            primitives: Vec::new(),
+            floor: Some(Floor::default()),
+            background: [0.035, 0.035, 0.04, 1.0],
+        }
+    }
+}
+
+impl Scene {
+    /// The world z range of the primitives and floor after turning the world by `turn_deg`
+    /// about y (from the corners of each transformed unit cube, which holds the sphere too).
+    /// `None` for an empty scene.
+    pub fn depth_range(&self, turn_deg: f32) -> Option<DepthRange> {
+        let turn = Mat4::from_rotation_y(turn_deg.to_radians());
+        let floor = self.floor.map(|f| f.primitive());
+        let zs = self.primitives.iter().chain(floor.iter()).flat_map(|p| {
+            let matrix = turn * p.transform;
+            (0..8).map(move |i| {
+                let corner = Vec3::new(
+                    if i & 1 == 0 { -1.0 } else { 1.0 },
+                    if i & 2 == 0 { -1.0 } else { 1.0 },
+                    if i & 4 == 0 { -1.0 } else { 1.0 },
+                );
+                matrix.transform_point3(corner).z
+            })
+        });
+        zs.fold(None, |range: Option<DepthRange>, z| {
+            Some(match range {
+                None => DepthRange {
+                    nearest_z: z,
+                    farthest_z: z,
+                },
+                Some(r) => DepthRange {
+                    nearest_z: r.nearest_z.max(z),
+                    farthest_z: r.farthest_z.min(z),
+                },
+            })
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn floor_top_is_at_y_zero() {
+        let floor = Floor::default().primitive();
+        let top = floor.transform.transform_point3(Vec3::new(0.3, 1.0, -0.2));
+        assert!(top.y.abs() < 1e-6);
+        let bottom = floor.transform.transform_point3(Vec3::new(0.0, -1.0, 0.0));
+        assert!(bottom.y < 0.0);
+    }
+
+    #[test]
+    fn depth_range_turns_with_the_world() {
+        let scene = Scene {
+            primitives: vec![Primitive {
+                shape: Shape::Box,
+                transform: Mat4::from_translation(Vec3::new(2.0, 1.0, 0.0))
+                    * Mat4::from_scale(Vec3::splat(0.5)),
+                color: [1.0; 4],
+            }],
+            floor: None,
+            ..Scene::default()
+        };
+        let straight = scene.depth_range(0.0).unwrap();
+        assert!((straight.nearest_z - 0.5).abs() < 1e-5);
+        assert!((straight.farthest_z + 0.5).abs() < 1e-5);
+        // Turned 90° about y, x = +2 goes to z = −2.
+        let turned = scene.depth_range(90.0).unwrap();
+        assert!((turned.nearest_z + 1.5).abs() < 1e-5, "{turned:?}");
+        assert!(Scene {
+            primitives: vec![],
+            floor: None,
+            ..Scene::default()
+        }
+        .depth_range(0.0)
+        .is_none());
+    }
+}

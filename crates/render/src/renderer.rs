@@ -1,0 +1,554 @@
+//! The scene renderer: solid, lit, depth-tested unit shapes drawn instanced, both eyes in one
+//! multiview pass when the device can, one pass per eye otherwise.
+
+use ash::vk;
+use glam::{Mat3, Mat4};
+use gpu_allocator::MemoryLocation;
+
+use crate::context::Context;
+use crate::error::{RenderError, Result, VkContext};
+use crate::memory::{full_range, transition, Buffer, Transition};
+use crate::mesh::{self, Mesh, Vertex};
+use crate::pipeline::{create_pipeline, set_viewport, spirv, PipelineDesc, ShaderModule};
+use crate::primitive::{Primitive, Scene, Shape};
+use crate::target::EyeTarget;
+
+/// Per-instance data, as the scene shader's instance attributes expect (128 bytes).
+#[repr(C)]
+#[derive(Clone, Copy)]
+struct InstanceData {
+    model: [f32; 16],
+    /// Normal matrix columns; `normal[3]` (first column's w) is the checker cell size.
+    normal: [f32; 12],
+    color: [f32; 4],
+}
+
+const INSTANCE_SIZE: usize = std::mem::size_of::<InstanceData>();
+/// `vkCmdUpdateBuffer` carries at most 64 KiB, which bounds one pass's instances.
+pub const MAX_PRIMITIVES: usize = 65536 / INSTANCE_SIZE;
+
+/// Rings and segments of the sphere mesh.
+const SPHERE_DETAIL: (u32, u32) = (16, 24);
+
+/// How to build a [`Renderer`].
+#[derive(Clone, Copy, Debug)]
+pub struct RendererOptions {
+    /// Format of the eye images it draws into ([`EyeTarget::color_format`]).
+    pub color_format: vk::Format,
+    /// Use multiview when the device has it; `false` forces one pass per eye.
+    pub multiview: bool,
+}
+
+impl Default for RendererOptions {
+    fn default() -> Self {
+        RendererOptions {
+            color_format: vk::Format::R8G8B8A8_SRGB,
+            multiview: true,
+        }
+    }
+}
+
+/// Where one shape's mesh sits in the shared vertex and index buffers.
+struct MeshRange {
+    first_index: u32,
+    index_count: u32,
+    vertex_offset: i32,
+}
+
+impl MeshRange {
+    fn of(mesh: &Mesh, first_index: usize, vertex_offset: usize) -> MeshRange {
+        MeshRange {
+            first_index: first_index as u32,
+            index_count: mesh.indices.len() as u32,
+            vertex_offset: vertex_offset as i32,
+        }
+    }
+}
+
+/// A host-visible buffer holding `bytes` (small static data; CPU-visible memory is fine).
+fn host_buffer(
+    ctx: &Context,
+    what: &'static str,
+    bytes: &[u8],
+    usage: vk::BufferUsageFlags,
+) -> Result<Buffer> {
+    let mut buffer = Buffer::new(
+        ctx,
+        what,
+        bytes.len() as u64,
+        usage,
+        MemoryLocation::CpuToGpu,
+    )?;
+    buffer.write(bytes);
+    Ok(buffer)
+}
+
+pub struct Renderer {
+    ctx: Context,
+    layout: vk::PipelineLayout,
+    single_view: vk::Pipeline,
+    multiview: Option<vk::Pipeline>,
+    vertices: Buffer,
+    indices: Buffer,
+    instances: Buffer,
+    cube: MeshRange,
+    sphere: MeshRange,
+    color_format: vk::Format,
+}
+
+impl Renderer {
+    pub fn new(ctx: &Context, options: &RendererOptions) -> Result<Renderer> {
+        let (cube, sphere) = (mesh::cube(), mesh::sphere(SPHERE_DETAIL.0, SPHERE_DETAIL.1));
+        let vertices: Vec<Vertex> = cube
+            .vertices
+            .iter()
+            .chain(&sphere.vertices)
+            .copied()
+            .collect();
+        let indices: Vec<u32> = cube
+            .indices
+            .iter()
+            .chain(&sphere.indices)
+            .copied()
+            .collect();
+        let vertices = host_buffer(
+            ctx,
+            "mesh vertices",
+            as_bytes(&vertices),
+            vk::BufferUsageFlags::VERTEX_BUFFER,
+        )?;
+        let indices = host_buffer(
+            ctx,
+            "mesh indices",
+            as_bytes(&indices),
+            vk::BufferUsageFlags::INDEX_BUFFER,
+        )?;
+        let instances = Buffer::new(
+            ctx,
+            "instances",
+            (MAX_PRIMITIVES * INSTANCE_SIZE) as u64,
+            vk::BufferUsageFlags::VERTEX_BUFFER | vk::BufferUsageFlags::TRANSFER_DST,
+            MemoryLocation::GpuOnly,
+        )?;
+        let device = ctx.device();
+        let push = [vk::PushConstantRange {
+            stage_flags: vk::ShaderStageFlags::VERTEX,
+            offset: 0,
+            size: 128,
+        }];
+        let layout_info = vk::PipelineLayoutCreateInfo::default().push_constant_ranges(&push);
+        // SAFETY: valid create info.
+        let layout = unsafe { device.create_pipeline_layout(&layout_info, None) }
+            .vk("vkCreatePipelineLayout")?;
+        // Owned from here, so a failure below releases what exists.
+        let mut renderer = Renderer {
+            ctx: ctx.clone(),
+            layout,
+            single_view: vk::Pipeline::null(),
+            multiview: None,
+            vertices,
+            indices,
+            instances,
+            cube: MeshRange::of(&cube, 0, 0),
+            sphere: MeshRange::of(&sphere, cube.indices.len(), cube.vertices.len()),
+            color_format: options.color_format,
+        };
+        let vertex = ShaderModule::new(ctx, spirv!("scene", "vs_single"))?;
+        let fragment = ShaderModule::new(ctx, spirv!("scene", "fs_main"))?;
+        let desc = |vertex: &'_ ShaderModule<'_>, view_mask| {
+            create_pipeline(
+                ctx,
+                &PipelineDesc {
+                    vertex,
+                    vertex_entry: if view_mask == 0 {
+                        c"vs_single"
+                    } else {
+                        c"vs_multiview"
+                    },
+                    fragment: &fragment,
+                    fragment_entry: c"fs_main",
+                    layout,
+                    vertex_input: vk::PipelineVertexInputStateCreateInfo::default()
+                        .vertex_binding_descriptions(&BINDINGS)
+                        .vertex_attribute_descriptions(&ATTRIBUTES),
+                    color_format: options.color_format,
+                    depth_format: Some(ctx.device_info().depth_format),
+                    view_mask,
+                },
+            )
+        };
+        renderer.single_view = desc(&vertex, 0)?;
+        if options.multiview && ctx.device_info().multiview {
+            let multiview_vertex = ShaderModule::new(ctx, spirv!("scene", "vs_multiview"))?;
+            renderer.multiview = Some(desc(&multiview_vertex, 0b11)?);
+        }
+        Ok(renderer)
+    }
+
+    /// Whether two-layer targets are drawn in one multiview pass.
+    pub fn uses_multiview(&self) -> bool {
+        self.multiview.is_some()
+    }
+
+    pub fn color_format(&self) -> vk::Format {
+        self.color_format
+    }
+
+    /// Records the drawing of `scene` into `target`, one view matrix per target layer
+    /// (left first for a two-layer target). `cmd` must be recording, outside any rendering.
+    /// Afterwards the target's colour image is in `SHADER_READ_ONLY_OPTIMAL`, its writes
+    /// visible to fragment shaders and transfers.
+    ///
+    /// The instance data travels inside `cmd` (`vkCmdUpdateBuffer`), so several frames may be
+    /// in flight; they are ordered on the queue by the barriers recorded here.
+    pub fn record(
+        &self,
+        cmd: vk::CommandBuffer,
+        target: &EyeTarget,
+        scene: &Scene,
+        views: &[Mat4],
+    ) -> Result<()> {
+        if views.len() != target.layers() as usize {
+            return Err(RenderError::ViewCountMismatch {
+                views: views.len(),
+                layers: target.layers(),
+            });
+        }
+        let mut instances: Vec<(Shape, InstanceData)> = scene
+            .primitives
+            .iter()
+            .map(|p| (p.shape, instance_data(p, 0.0)))
+            .collect();
+        if let Some(floor) = scene.floor {
+            instances.push((Shape::Box, instance_data(&floor.primitive(), floor.checker)));
+        }
+        if instances.len() > MAX_PRIMITIVES {
+            return Err(RenderError::TooManyPrimitives {
+                count: instances.len(),
+                max: MAX_PRIMITIVES,
+            });
+        }
+        // Boxes first, then spheres: one instanced draw each.
+        instances.sort_by_key(|(shape, _)| *shape == Shape::Sphere);
+        let box_count = instances.iter().filter(|(s, _)| *s == Shape::Box).count() as u32;
+        let data: Vec<InstanceData> = instances.into_iter().map(|(_, d)| d).collect();
+        let device = self.ctx.device();
+        let layers = target.layers();
+        // SAFETY: `cmd` is recording (the caller's contract); all handles are alive.
+        unsafe {
+            if !data.is_empty() {
+                // Earlier frames' vertex reads finish before the new instances land.
+                memory_barrier(
+                    device,
+                    cmd,
+                    (
+                        vk::PipelineStageFlags2::VERTEX_ATTRIBUTE_INPUT,
+                        vk::AccessFlags2::VERTEX_ATTRIBUTE_READ,
+                    ),
+                    (
+                        vk::PipelineStageFlags2::ALL_TRANSFER,
+                        vk::AccessFlags2::TRANSFER_WRITE,
+                    ),
+                );
+                device.cmd_update_buffer(cmd, self.instances.buffer, 0, as_bytes(&data));
+                memory_barrier(
+                    device,
+                    cmd,
+                    (
+                        vk::PipelineStageFlags2::ALL_TRANSFER,
+                        vk::AccessFlags2::TRANSFER_WRITE,
+                    ),
+                    (
+                        vk::PipelineStageFlags2::VERTEX_ATTRIBUTE_INPUT,
+                        vk::AccessFlags2::VERTEX_ATTRIBUTE_READ,
+                    ),
+                );
+            }
+            transition(device, cmd, &begin_transitions(target));
+            let passes: Vec<(vk::ImageView, vk::ImageView, u32, vk::Pipeline, &[Mat4])> =
+                match (self.multiview, layers) {
+                    (Some(pipeline), 2) => vec![(
+                        target.color_view.view,
+                        target.depth_view.view,
+                        0b11,
+                        pipeline,
+                        views,
+                    )],
+                    _ => (0..layers as usize)
+                        .map(|layer| {
+                            (
+                                target.color_layer_views[layer].view,
+                                target.depth_layer_views[layer].view,
+                                0,
+                                self.single_view,
+                                &views[layer..=layer],
+                            )
+                        })
+                        .collect(),
+                };
+            for (color, depth, view_mask, pipeline, pass_views) in passes {
+                self.draw_pass(
+                    cmd,
+                    target,
+                    scene,
+                    (color, depth, view_mask),
+                    pipeline,
+                    pass_views,
+                    (box_count, data.len() as u32),
+                );
+            }
+            transition(device, cmd, &[end_transition(target)]);
+        }
+        Ok(())
+    }
+
+    /// # Safety
+    /// `cmd` is recording outside rendering; the views belong to `target`.
+    #[allow(clippy::too_many_arguments)]
+    unsafe fn draw_pass(
+        &self,
+        cmd: vk::CommandBuffer,
+        target: &EyeTarget,
+        scene: &Scene,
+        (color, depth, view_mask): (vk::ImageView, vk::ImageView, u32),
+        pipeline: vk::Pipeline,
+        views: &[Mat4],
+        (box_count, instance_count): (u32, u32),
+    ) {
+        let device = self.ctx.device();
+        let extent = target.extent();
+        let color_attachment = [vk::RenderingAttachmentInfo::default()
+            .image_view(color)
+            .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
+            .load_op(vk::AttachmentLoadOp::CLEAR)
+            .store_op(vk::AttachmentStoreOp::STORE)
+            .clear_value(vk::ClearValue {
+                color: vk::ClearColorValue {
+                    float32: scene.background,
+                },
+            })];
+        let depth_attachment = vk::RenderingAttachmentInfo::default()
+            .image_view(depth)
+            .image_layout(vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL)
+            .load_op(vk::AttachmentLoadOp::CLEAR)
+            .store_op(vk::AttachmentStoreOp::DONT_CARE)
+            .clear_value(vk::ClearValue {
+                depth_stencil: vk::ClearDepthStencilValue {
+                    depth: 1.0,
+                    stencil: 0,
+                },
+            });
+        let rendering = vk::RenderingInfo::default()
+            .render_area(vk::Rect2D {
+                offset: vk::Offset2D { x: 0, y: 0 },
+                extent,
+            })
+            .layer_count(if view_mask == 0 { 1 } else { 0 })
+            .view_mask(view_mask)
+            .color_attachments(&color_attachment)
+            .depth_attachment(&depth_attachment);
+        let mut push = [0u8; 128];
+        for (slot, matrix) in push.chunks_exact_mut(64).zip(views) {
+            slot.copy_from_slice(as_bytes(&matrix.to_cols_array()));
+        }
+        // SAFETY: per this function's contract.
+        unsafe {
+            device.cmd_begin_rendering(cmd, &rendering);
+            if instance_count > 0 {
+                device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline);
+                set_viewport(device, cmd, extent);
+                device.cmd_push_constants(cmd, self.layout, vk::ShaderStageFlags::VERTEX, 0, &push);
+                device.cmd_bind_vertex_buffers(
+                    cmd,
+                    0,
+                    &[self.vertices.buffer, self.instances.buffer],
+                    &[0, 0],
+                );
+                device.cmd_bind_index_buffer(cmd, self.indices.buffer, 0, vk::IndexType::UINT32);
+                let draws = [
+                    (&self.cube, box_count, 0),
+                    (&self.sphere, instance_count - box_count, box_count),
+                ];
+                for (mesh, count, first) in draws {
+                    if count > 0 {
+                        device.cmd_draw_indexed(
+                            cmd,
+                            mesh.index_count,
+                            count,
+                            mesh.first_index,
+                            mesh.vertex_offset,
+                            first,
+                        );
+                    }
+                }
+            }
+            device.cmd_end_rendering(cmd);
+        }
+    }
+}
+
+impl Drop for Renderer {
+    fn drop(&mut self) {
+        let device = self.ctx.device();
+        // SAFETY: the owner guarantees the GPU is done with these objects.
+        unsafe {
+            device.destroy_pipeline(self.single_view, None);
+            if let Some(pipeline) = self.multiview {
+                device.destroy_pipeline(pipeline, None);
+            }
+            device.destroy_pipeline_layout(self.layout, None);
+        }
+    }
+}
+
+const BINDINGS: [vk::VertexInputBindingDescription; 2] = [
+    vk::VertexInputBindingDescription {
+        binding: 0,
+        stride: std::mem::size_of::<Vertex>() as u32,
+        input_rate: vk::VertexInputRate::VERTEX,
+    },
+    vk::VertexInputBindingDescription {
+        binding: 1,
+        stride: INSTANCE_SIZE as u32,
+        input_rate: vk::VertexInputRate::INSTANCE,
+    },
+];
+
+const fn attribute(
+    location: u32,
+    binding: u32,
+    offset: u32,
+    format: vk::Format,
+) -> vk::VertexInputAttributeDescription {
+    vk::VertexInputAttributeDescription {
+        location,
+        binding,
+        format,
+        offset,
+    }
+}
+
+/// Vertex position and normal, then eight vec4 instance attributes (model, normal, colour).
+const ATTRIBUTES: [vk::VertexInputAttributeDescription; 10] = {
+    const V3: vk::Format = vk::Format::R32G32B32_SFLOAT;
+    const V4: vk::Format = vk::Format::R32G32B32A32_SFLOAT;
+    [
+        attribute(0, 0, 0, V3),
+        attribute(1, 0, 12, V3),
+        attribute(2, 1, 0, V4),
+        attribute(3, 1, 16, V4),
+        attribute(4, 1, 32, V4),
+        attribute(5, 1, 48, V4),
+        attribute(6, 1, 64, V4),
+        attribute(7, 1, 80, V4),
+        attribute(8, 1, 96, V4),
+        attribute(9, 1, 112, V4),
+    ]
+};
+
+fn instance_data(primitive: &Primitive, checker: f32) -> InstanceData {
+    let linear = Mat3::from_mat4(primitive.transform);
+    // Normals transform by the inverse transpose; a degenerate (flattened) shape keeps its
+    // matrix rather than producing NaNs.
+    let normal = if linear.determinant().abs() > 1e-12 {
+        linear.inverse().transpose()
+    } else {
+        linear
+    };
+    let mut columns = [0.0; 12];
+    for (i, column) in [normal.x_axis, normal.y_axis, normal.z_axis]
+        .iter()
+        .enumerate()
+    {
+        columns[i * 4..i * 4 + 3].copy_from_slice(&column.to_array());
+    }
+    columns[3] = checker;
+    InstanceData {
+        model: primitive.transform.to_cols_array(),
+        normal: columns,
+        color: primitive.color,
+    }
+}
+
+fn begin_transitions(target: &EyeTarget) -> [Transition; 2] {
+    let layers = target.layers();
+    [
+        Transition {
+            image: target.color.image,
+            range: full_range(vk::ImageAspectFlags::COLOR, layers),
+            // Previous contents are discarded; wait only for earlier readers.
+            from: (
+                vk::ImageLayout::UNDEFINED,
+                vk::PipelineStageFlags2::FRAGMENT_SHADER
+                    | vk::PipelineStageFlags2::ALL_TRANSFER
+                    | vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT,
+                vk::AccessFlags2::NONE,
+            ),
+            to: (
+                vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
+                vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT,
+                vk::AccessFlags2::COLOR_ATTACHMENT_WRITE,
+            ),
+        },
+        Transition {
+            image: target.depth.image,
+            range: full_range(vk::ImageAspectFlags::DEPTH, layers),
+            from: (
+                vk::ImageLayout::UNDEFINED,
+                vk::PipelineStageFlags2::EARLY_FRAGMENT_TESTS
+                    | vk::PipelineStageFlags2::LATE_FRAGMENT_TESTS,
+                vk::AccessFlags2::DEPTH_STENCIL_ATTACHMENT_WRITE,
+            ),
+            to: (
+                vk::ImageLayout::DEPTH_ATTACHMENT_OPTIMAL,
+                vk::PipelineStageFlags2::EARLY_FRAGMENT_TESTS
+                    | vk::PipelineStageFlags2::LATE_FRAGMENT_TESTS,
+                vk::AccessFlags2::DEPTH_STENCIL_ATTACHMENT_READ
+                    | vk::AccessFlags2::DEPTH_STENCIL_ATTACHMENT_WRITE,
+            ),
+        },
+    ]
+}
+
+fn end_transition(target: &EyeTarget) -> Transition {
+    Transition {
+        image: target.color.image,
+        range: full_range(vk::ImageAspectFlags::COLOR, target.layers()),
+        from: (
+            vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL,
+            vk::PipelineStageFlags2::COLOR_ATTACHMENT_OUTPUT,
+            vk::AccessFlags2::COLOR_ATTACHMENT_WRITE,
+        ),
+        to: (
+            vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL,
+            vk::PipelineStageFlags2::FRAGMENT_SHADER | vk::PipelineStageFlags2::ALL_TRANSFER,
+            vk::AccessFlags2::SHADER_SAMPLED_READ | vk::AccessFlags2::TRANSFER_READ,
+        ),
+    }
+}
+
+/// # Safety
+/// `cmd` is recording.
+unsafe fn memory_barrier(
+    device: &ash::Device,
+    cmd: vk::CommandBuffer,
+    src: (vk::PipelineStageFlags2, vk::AccessFlags2),
+    dst: (vk::PipelineStageFlags2, vk::AccessFlags2),
+) {
+    let barrier = [vk::MemoryBarrier2::default()
+        .src_stage_mask(src.0)
+        .src_access_mask(src.1)
+        .dst_stage_mask(dst.0)
+        .dst_access_mask(dst.1)];
+    let dependency = vk::DependencyInfo::default().memory_barriers(&barrier);
+    // SAFETY: per this function's contract.
+    unsafe { device.cmd_pipeline_barrier2(cmd, &dependency) };
+}
+
+/// The bytes of plain-old-data values (f32/u32 arrays and `#[repr(C)]` structs of them).
+pub(crate) fn as_bytes<T: Copy>(values: &[T]) -> &[u8] {
+    // SAFETY: callers pass padding-free `Copy` data; any byte pattern of it is readable.
+    unsafe {
+        std::slice::from_raw_parts(values.as_ptr().cast::<u8>(), std::mem::size_of_val(values))
+    }
+}

@@ -1,0 +1,82 @@
+// Solid, lit primitives (unit cubes and unit spheres), instanced.
+// Positions arrive in world space through a per-instance model matrix; the push constants carry
+// one view-projection matrix per eye, already in Vulkan clip space (see build.rs on the Y flip).
+
+struct Views {
+    first: mat4x4<f32>,
+    second: mat4x4<f32>,
+}
+
+var<immediate> views: Views;
+
+struct VertexIn {
+    @location(0) position: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    // Per instance: model matrix columns.
+    @location(2) model0: vec4<f32>,
+    @location(3) model1: vec4<f32>,
+    @location(4) model2: vec4<f32>,
+    @location(5) model3: vec4<f32>,
+    // Per instance: normal matrix columns (xyz); normal0.w is the checker cell size (0 = plain).
+    @location(6) normal0: vec4<f32>,
+    @location(7) normal1: vec4<f32>,
+    @location(8) normal2: vec4<f32>,
+    @location(9) color: vec4<f32>,
+}
+
+struct VertexOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) world_position: vec3<f32>,
+    @location(1) world_normal: vec3<f32>,
+    @location(2) color: vec4<f32>,
+    @location(3) @interpolate(flat) checker: f32,
+}
+
+fn transform(in: VertexIn, view_proj: mat4x4<f32>) -> VertexOut {
+    let model = mat4x4<f32>(in.model0, in.model1, in.model2, in.model3);
+    let normal_matrix = mat3x3<f32>(in.normal0.xyz, in.normal1.xyz, in.normal2.xyz);
+    let world = model * vec4<f32>(in.position, 1.0);
+    var out: VertexOut;
+    out.clip = view_proj * world;
+    out.world_position = world.xyz;
+    out.world_normal = normal_matrix * in.normal;
+    out.color = in.color;
+    out.checker = in.normal0.w;
+    return out;
+}
+
+// Both eyes in one pass (VK_KHR_multiview): the view index picks the eye.
+@vertex
+fn vs_multiview(in: VertexIn, @builtin(view_index) view: u32) -> VertexOut {
+    // Immediate data cannot hold arrays, hence the two named matrices.
+    if view == 0u {
+        return transform(in, views.first);
+    }
+    return transform(in, views.second);
+}
+
+// One eye per pass: the caller puts that eye's matrix first.
+@vertex
+fn vs_single(in: VertexIn) -> VertexOut {
+    return transform(in, views.first);
+}
+
+// Light arriving from above, in front and from the viewer's left; colours are linear.
+const KEY_DIRECTION: vec3<f32> = vec3<f32>(-0.45, 0.8, 0.55);
+const KEY_COLOR: vec3<f32> = vec3<f32>(0.85, 0.82, 0.78);
+const SKY_COLOR: vec3<f32> = vec3<f32>(0.32, 0.35, 0.42);
+const GROUND_COLOR: vec3<f32> = vec3<f32>(0.12, 0.11, 0.10);
+
+@fragment
+fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
+    let n = normalize(in.world_normal);
+    let key = max(dot(n, normalize(KEY_DIRECTION)), 0.0) * KEY_COLOR;
+    let ambient = mix(GROUND_COLOR, SKY_COLOR, n.y * 0.5 + 0.5);
+    var albedo = in.color.rgb;
+    if in.checker > 0.0 {
+        let cell = floor(in.world_position.xz / in.checker);
+        let parity = abs(cell.x + cell.y) % 2.0;
+        albedo = albedo * mix(1.0, 0.7, parity);
+    }
+    return vec4<f32>(albedo * (key + ambient), in.color.a);
+}
