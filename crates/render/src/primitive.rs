@@ -3,7 +3,7 @@
 
 use glam::{Mat4, Vec3};
 
-use crate::stereo::DepthRange;
+use crate::stereo::{DepthRange, StereoCamera};
 
 /// A unit shape: the cube [-1, 1]³ or the sphere of radius 1 about the origin.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -82,13 +82,13 @@ impl Default for Scene {
 }
 
 impl Scene {
-    /// The world z range of the primitives and floor after turning the world by `turn_deg`
-    /// about y (from the corners of each transformed unit cube, which holds the sphere too).
-    /// `None` for an empty scene.
-    pub fn depth_range(&self, turn_deg: f32) -> Option<DepthRange> {
-        let turn = Mat4::from_rotation_y(turn_deg.to_radians());
-        let floor = self.floor.map(|f| f.primitive());
-        let zs = self.primitives.iter().chain(floor.iter()).flat_map(|p| {
+    /// The world z range of what `camera` sees: every primitive (from the corners of its
+    /// transformed unit cube, which holds the sphere too) after the camera's turn, and the
+    /// floor from its far edge to where the lower edge of the view meets it. `None` for an
+    /// empty scene.
+    pub fn depth_range(&self, camera: &StereoCamera) -> Option<DepthRange> {
+        let turn = Mat4::from_rotation_y(camera.turn_deg.to_radians());
+        let corners = self.primitives.iter().flat_map(|p| {
             let matrix = turn * p.transform;
             (0..8).map(move |i| {
                 let corner = Vec3::new(
@@ -99,18 +99,27 @@ impl Scene {
                 matrix.transform_point3(corner).z
             })
         });
-        zs.fold(None, |range: Option<DepthRange>, z| {
-            Some(match range {
-                None => DepthRange {
-                    nearest_z: z,
-                    farthest_z: z,
-                },
-                Some(r) => DepthRange {
-                    nearest_z: r.nearest_z.max(z),
-                    farthest_z: r.farthest_z.min(z),
-                },
+        let floor = self.floor.iter().flat_map(|floor| {
+            // The turned square's farthest corner, and the nearest floor point in view.
+            let reach = floor.half_extent * std::f32::consts::SQRT_2;
+            let lowest_ray = (camera.vertical_fov_deg.to_radians() * 0.5).tan();
+            let nearest_seen = camera.camera_distance - camera.height.max(0.0) / lowest_ray;
+            [-reach, nearest_seen.min(reach)]
+        });
+        corners
+            .chain(floor)
+            .fold(None, |range: Option<DepthRange>, z| {
+                Some(match range {
+                    None => DepthRange {
+                        nearest_z: z,
+                        farthest_z: z,
+                    },
+                    Some(r) => DepthRange {
+                        nearest_z: r.nearest_z.max(z),
+                        farthest_z: r.farthest_z.min(z),
+                    },
+                })
             })
-        })
     }
 }
 
@@ -139,18 +148,34 @@ mod tests {
             floor: None,
             ..Scene::default()
         };
-        let straight = scene.depth_range(0.0).unwrap();
+        let camera = StereoCamera::default();
+        let straight = scene.depth_range(&camera).unwrap();
         assert!((straight.nearest_z - 0.5).abs() < 1e-5);
         assert!((straight.farthest_z + 0.5).abs() < 1e-5);
         // Turned 90° about y, x = +2 goes to z = −2.
-        let turned = scene.depth_range(90.0).unwrap();
+        let turned = scene
+            .depth_range(&StereoCamera {
+                turn_deg: 90.0,
+                ..camera
+            })
+            .unwrap();
         assert!((turned.nearest_z + 1.5).abs() < 1e-5, "{turned:?}");
         assert!(Scene {
             primitives: vec![],
             floor: None,
             ..Scene::default()
         }
-        .depth_range(0.0)
+        .depth_range(&camera)
         .is_none());
+    }
+
+    #[test]
+    fn the_floor_counts_only_where_it_is_seen() {
+        let camera = StereoCamera::default();
+        let range = Scene::default().depth_range(&camera).unwrap();
+        let half_fov = (camera.vertical_fov_deg.to_radians() * 0.5).tan();
+        let seen = camera.camera_distance - camera.height / half_fov;
+        assert!((range.nearest_z - seen).abs() < 1e-4);
+        assert!((range.farthest_z + 3.0 * std::f32::consts::SQRT_2).abs() < 1e-4);
     }
 }

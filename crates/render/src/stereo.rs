@@ -637,14 +637,11 @@ mod tests {
         let cam = StereoCamera::default();
         // The seed's body is about 2.6 units tall: it fits the window on the plane.
         assert!(cam.half_height() > 1.35 && cam.half_height() < 2.0);
-        // The floor is seen from where the lower image edge meets it out to 3 units behind.
-        let nearest_floor =
-            cam.camera_distance - cam.height / (cam.vertical_fov_deg.to_radians() * 0.5).tan();
-        let floor_depth = DepthRange {
-            nearest_z: nearest_floor,
-            farthest_z: -3.0,
-        };
-        let report = cam.check_parallax(floor_depth, ASPECT, &Screen::default());
-        assert!(report.comfortable(), "{report:?}");
+        for turn_deg in [0.0, 45.0, 90.0] {
+            let turned = StereoCamera { turn_deg, ..cam };
+            let depth = crate::Scene::default().depth_range(&turned).unwrap();
+            let report = turned.check_parallax(depth, ASPECT, &Screen::default());
+            assert!(report.comfortable(), "turn {turn_deg}: {report:?}");
+        }
     }
 }
