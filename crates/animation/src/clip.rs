@@ -41,7 +41,7 @@ impl std::fmt::Display for ClosureGap {
         write!(
             f,
             "the cycle does not return to its start: {} {} starts at {}° and ends at {}°",
-            self.part.column_name(),
+            crate::clip_file::articulation_name(self.part),
             self.axis.name(),
             self.start,
             self.end
@@ -212,6 +212,6 @@ mod tests {
             (gap.part, gap.axis, gap.end),
             (Part::RLowerLeg, Axis::X, 25.0)
         );
-        assert!(gap.to_string().contains("r_loleg x"));
+        assert!(gap.to_string().contains("r_knee x"));
     }
 }

@@ -1,6 +1,88 @@
-#[derive(clap::Args)]
-pub struct AnimateArgs {}
+//! `mannequin animate`: every frame's pose as JSON Lines on stdout.
 
-pub fn run(_args: AnimateArgs) -> anyhow::Result<()> {
-    anyhow::bail!("not built yet")
+use crate::motion::{Motion, MotionArgs};
+use body::{Axis, Joint, Part, PosedBody};
+use serde::ser::{Serialize, SerializeMap, Serializer};
+use std::io::Write;
+
+#[derive(clap::Args)]
+pub struct AnimateArgs {
+    #[command(flatten)]
+    pub motion: MotionArgs,
+    /// Frames between two keyframes (frames per clip second).
+    #[arg(long, default_value_t = 20, value_parser = clap::value_parser!(u32).range(1..=10_000))]
+    pub frames: u32,
+    /// How many times to play a looping clip.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=100_000))]
+    pub cycles: u32,
+}
+
+pub fn run(args: AnimateArgs) -> anyhow::Result<()> {
+    let motion = Motion::load(&args.motion, args.frames)?;
+    let stdout = std::io::stdout();
+    let mut out = std::io::BufWriter::new(stdout.lock());
+    let mut posed = PosedBody::default();
+    for frame in 0..motion.clip.frame_count(args.frames, args.cycles) {
+        let pose = motion.pose(frame, args.frames);
+        motion.body.pose_into(&pose, &mut posed);
+        let line = FrameLine {
+            frame,
+            angles: Angles(&pose),
+            joints: Joints(&posed),
+            base_y: posed.base_y,
+            min_y: posed.min_y,
+        };
+        let written = serde_json::to_writer(&mut out, &line)
+            .map_err(std::io::Error::from)
+            .and_then(|()| out.write_all(b"\n"));
+        if let Err(error) = written {
+            return quiet_on_closed_pipe(error);
+        }
+    }
+    out.flush().or_else(quiet_on_closed_pipe)
+}
+
+/// A reader that stops early (`| head`) is not an error.
+fn quiet_on_closed_pipe(error: std::io::Error) -> anyhow::Result<()> {
+    if error.kind() == std::io::ErrorKind::BrokenPipe {
+        Ok(())
+    } else {
+        Err(anyhow::Error::new(error).context("writing to standard output"))
+    }
+}
+
+#[derive(serde::Serialize)]
+struct FrameLine<'a> {
+    frame: u64,
+    angles: Angles<'a>,
+    joints: Joints<'a>,
+    base_y: f32,
+    min_y: f32,
+}
+
+/// The 15 `data.txt` columns, x-axis degrees, in column order.
+struct Angles<'a>(&'a body::Pose);
+
+impl Serialize for Angles<'_> {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let mut map = serializer.serialize_map(Some(Part::ALL.len()))?;
+        for part in Part::ALL {
+            map.serialize_entry(part.column_name(), &self.0.angle(part, Axis::X))?;
+        }
+        map.end()
+    }
+}
+
+/// World positions: the base's centre, then the 14 joints.
+struct Joints<'a>(&'a PosedBody);
+
+impl Serialize for Joints<'_> {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let mut map = serializer.serialize_map(Some(Joint::ALL.len() + 1))?;
+        map.serialize_entry("base", &self.0.joint_position(Part::Base).to_array())?;
+        for joint in Joint::ALL {
+            map.serialize_entry(joint.name(), &self.0.joint_position(joint.child()).to_array())?;
+        }
+        map.end()
+    }
 }

@@ -3,6 +3,7 @@
 mod animate_cmd;
 mod body_cmd;
 mod emitter_cmd;
+mod motion;
 mod render_cmd;
 mod view;
 
@@ -32,8 +33,12 @@ enum Command {
 }
 
 fn main() -> std::process::ExitCode {
+    use std::io::IsTerminal as _;
     tracing_subscriber::fmt()
         .with_writer(std::io::stderr)
+        .with_ansi(std::io::stderr().is_terminal())
+        .without_time()
+        .with_target(false)
         .with_env_filter(
             tracing_subscriber::EnvFilter::try_from_env("MANNEQUIN_LOG")
                 .unwrap_or_else(|_| tracing_subscriber::EnvFilter::new("info")),
