@@ -81,7 +81,10 @@ impl Serialize for Joints<'_> {
         let mut map = serializer.serialize_map(Some(Joint::ALL.len() + 1))?;
         map.serialize_entry("base", &self.0.joint_position(Part::Base).to_array())?;
         for joint in Joint::ALL {
-            map.serialize_entry(joint.name(), &self.0.joint_position(joint.child()).to_array())?;
+            map.serialize_entry(
+                joint.name(),
+                &self.0.joint_position(joint.child()).to_array(),
+            )?;
         }
         map.end()
     }

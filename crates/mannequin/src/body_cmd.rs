@@ -20,11 +20,17 @@ pub enum BodyCommand {
 pub fn run(command: BodyCommand) -> anyhow::Result<()> {
     match command {
         BodyCommand::Default => print!("{}", Profile::default().to_toml()),
-        BodyCommand::FromStature { metres, name } => print!("{}", Profile::from_stature(metres, &name)?.to_toml()),
+        BodyCommand::FromStature { metres, name } => {
+            print!("{}", Profile::from_stature(metres, &name)?.to_toml())
+        }
         BodyCommand::Check { file } => {
             let profile = Profile::load(&file)?;
             let height = Body::new(profile.size.clone()).standing_height();
-            println!("{}: ok: \"{}\", standing height {height:.3}", file.display(), profile.name);
+            println!(
+                "{}: ok: \"{}\", standing height {height:.3}",
+                file.display(),
+                profile.name
+            );
         }
     }
     Ok(())

@@ -54,27 +54,43 @@ impl Motion {
             None => Profile::default(),
         };
         let (clip, source) = load_clip(args)?;
-        report_problems(&clip, &profile, &source, args.limits.into(), frames_per_second)?;
+        report_problems(
+            &clip,
+            &profile,
+            &source,
+            args.limits.into(),
+            frames_per_second,
+        )?;
         let body = Body::new(profile.size.clone());
-        Ok(Motion { profile, body, clip })
+        Ok(Motion {
+            profile,
+            body,
+            clip,
+        })
     }
 
     /// The pose of a frame, held inside the person's clamped limits.
     pub fn pose(&self, frame: u64, frames_per_second: u32) -> Pose {
-        self.clip.sample_frame(frame, frames_per_second).clamped(&self.profile.limits)
+        self.clip
+            .sample_frame(frame, frames_per_second)
+            .clamped(&self.profile.limits)
     }
 }
 
 pub fn load_clip(args: &MotionArgs) -> anyhow::Result<(Clip, String)> {
     Ok(match (&args.data, &args.clip) {
-        (Some(path), _) => (SeedWalk::load(path)?.to_clip(&file_stem(path)), path.display().to_string()),
+        (Some(path), _) => (
+            SeedWalk::load(path)?.to_clip(&file_stem(path)),
+            path.display().to_string(),
+        ),
         (None, Some(path)) => (Clip::load(path)?, path.display().to_string()),
         (None, None) => (Clip::seed_walk(), "the built-in seed walk".to_string()),
     })
 }
 
 fn file_stem(path: &Path) -> String {
-    path.file_stem().map_or_else(|| "data".into(), |s| s.to_string_lossy().into_owned())
+    path.file_stem()
+        .map_or_else(|| "data".into(), |s| s.to_string_lossy().into_owned())
 }
 
 /// Limit violations and an open cycle: warnings in `warn`, an error in `strict`.
