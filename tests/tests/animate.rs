@@ -272,3 +272,31 @@ fn body_profiles_print_check_and_drive_animate() {
     assert!(stderr.contains("bad.toml:3:17"), "{stderr}");
     assert_clean_failure(&mannequin(&["body", "from-stature", "-3"]));
 }
+
+#[test]
+fn echo_writes_the_numbers_read_and_never_replaces_a_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let echo = dir.path().join("test.txt");
+    let data = legacy_fixture("walk.txt");
+    let (data, echo_arg) = (data.to_str().unwrap(), echo.to_str().unwrap());
+    let output = mannequin(&[
+        "animate", "--data", data, "--echo", echo_arg, "--frames", "1",
+    ]);
+    assert!(output.status.success(), "{}", stderr_of(&output));
+    let numbers = |text: &str| -> Vec<f64> {
+        text.split_whitespace()
+            .map(|t| t.parse().unwrap())
+            .collect()
+    };
+    let echoed = std::fs::read_to_string(&echo).unwrap();
+    assert_eq!(
+        numbers(&echoed),
+        numbers(&std::fs::read_to_string(data).unwrap())
+    );
+    // Reading the echo back gives the same walk.
+    let again = mannequin(&["animate", "--data", echo_arg, "--frames", "1"]);
+    assert_eq!(stdout_of(&again), stdout_of(&output));
+    let stderr = assert_clean_failure(&mannequin(&["animate", "--data", data, "--echo", echo_arg]));
+    assert!(stderr.contains("never replaced"), "{stderr}");
+    assert_eq!(std::fs::read_to_string(&echo).unwrap(), echoed);
+}

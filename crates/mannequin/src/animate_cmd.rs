@@ -1,6 +1,7 @@
 //! `mannequin animate`: every frame's pose as JSON Lines on stdout.
 
 use crate::motion::{Motion, MotionArgs};
+use anyhow::Context as _;
 use body::{Axis, Joint, Part, PosedBody};
 use serde::ser::{Serialize, SerializeMap, Serializer};
 use std::io::Write;
@@ -12,6 +13,10 @@ pub struct AnimateArgs {
     /// Frames between two keyframes (frames per clip second).
     #[arg(long, default_value_t = 20, value_parser = clap::value_parser!(u32).range(1..=10_000))]
     pub frames: u32,
+    /// Also write the numbers read from `--data` back to FILE in the same layout (the seed's
+    /// `test.txt` echo). An existing FILE is never replaced.
+    #[arg(long, value_name = "FILE", requires = "data")]
+    pub echo: Option<std::path::PathBuf>,
     /// How many times to play a looping clip.
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=100_000))]
     pub cycles: u32,
@@ -19,6 +24,9 @@ pub struct AnimateArgs {
 
 pub fn run(args: AnimateArgs) -> anyhow::Result<()> {
     let motion = Motion::load(&args.motion, args.frames)?;
+    if let (Some(echo), Some(data)) = (&args.echo, &args.motion.data) {
+        write_echo(data, echo)?;
+    }
     let stdout = std::io::stdout();
     let mut out = std::io::BufWriter::new(stdout.lock());
     let mut posed = PosedBody::default();
@@ -88,4 +96,20 @@ impl Serialize for Joints<'_> {
         }
         map.end()
     }
+}
+
+fn write_echo(data: &std::path::Path, echo: &std::path::Path) -> anyhow::Result<()> {
+    let text = animation::SeedWalk::load(data)?.to_text();
+    let mut file = std::fs::OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .open(echo)
+        .with_context(|| {
+            format!(
+                "{}: cannot create the echo file (it is never replaced)",
+                echo.display()
+            )
+        })?;
+    file.write_all(text.as_bytes())
+        .with_context(|| format!("{}: cannot write", echo.display()))
 }
