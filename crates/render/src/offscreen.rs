@@ -59,9 +59,9 @@ impl Output {
             reason: reason.to_string(),
         };
         match self {
-            Output::SideBySide if width % 2 != 0 => Err(bad("side by side needs an even width")),
+            Output::SideBySide if !width.is_multiple_of(2) => Err(bad("side by side needs an even width")),
             Output::SideBySide => Ok((width / 2, height)),
-            Output::TopBottom if height % 2 != 0 => Err(bad("top-bottom needs an even height")),
+            Output::TopBottom if !height.is_multiple_of(2) => Err(bad("top-bottom needs an even height")),
             Output::TopBottom => Ok((width, height / 2)),
             _ => Ok((width, height)),
         }
