@@ -79,43 +79,39 @@ impl Clip {
     /// count first, so every cycle gives the very same poses.
     pub fn sample_frame(&self, frame: u64, frames_per_second: u32) -> Pose {
         let per_period = f64::from(self.duration()) * f64::from(frames_per_second);
-        let frame = if self.repeat == Repeat::Loop && per_period >= 1.0 && per_period.fract() == 0.0
-        {
-            frame % per_period as u64
+        if self.repeat == Repeat::Loop && per_period >= 1.0 && per_period.fract() == 0.0 {
+            let frame = frame % per_period as u64;
+            self.interpolate(self.frame_time(frame, frames_per_second))
         } else {
-            frame
-        };
-        self.sample(self.frame_time(frame, frames_per_second))
+            self.sample(self.frame_time(frame, frames_per_second))
+        }
     }
 
     /// The pose at time `t`, linearly interpolated between the keys around it.
     pub fn sample(&self, t: f32) -> Pose {
-        let (first, last) = match (self.keys.first(), self.keys.last()) {
-            (Some(first), Some(last)) => (first, last),
-            _ => return Pose::default(),
-        };
+        let (first, last) = (self.start(), self.start() + self.duration());
         let t = match self.repeat {
-            Repeat::Loop if self.duration() > 0.0 => {
-                first.time + (t - first.time).rem_euclid(self.duration())
-            }
-            _ => t.clamp(first.time, last.time),
+            Repeat::Loop if last > first => first + (t - first).rem_euclid(last - first),
+            _ => t.clamp(first, last),
         };
+        self.interpolate(t)
+    }
+
+    /// Interpolates at a time already within the keys (held at either end otherwise).
+    fn interpolate(&self, t: f32) -> Pose {
         let after = self.keys.partition_point(|k| k.time <= t);
-        if after == 0 {
-            return first.pose;
-        }
-        if after == self.keys.len() {
-            return last.pose;
-        }
-        let (a, b) = (&self.keys[after - 1], &self.keys[after]);
+        let (a, b) = match (
+            after.checked_sub(1).map(|i| &self.keys[i]),
+            self.keys.get(after),
+        ) {
+            (Some(a), Some(b)) => (a, b),
+            (Some(only), None) | (None, Some(only)) => return only.pose,
+            (None, None) => return Pose::default(),
+        };
         let u = (t - a.time) / (b.time - a.time);
         let mut pose = a.pose;
-        for (out, (from, to)) in pose
-            .rotations
-            .iter_mut()
-            .zip(a.pose.rotations.iter().zip(&b.pose.rotations))
-        {
-            *out = *from + (*to - *from) * u;
+        for (out, to) in pose.rotations.iter_mut().zip(&b.pose.rotations) {
+            *out += (*to - *out) * u;
         }
         pose
     }

@@ -17,12 +17,42 @@ pub enum Shape {
     Sphere,
 }
 
-/// A primitive of a part, in the part's frame (`local` maps the unit shape into it).
+/// A primitive of a part, in the part's frame: the unit shape scaled by `scale` (half extents,
+/// or radii) and centred at `centre`. Primitives are axis-aligned in their part's frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PartPrimitive {
     pub part: Part,
     pub shape: Shape,
-    pub local: Affine3A,
+    pub scale: Vec3A,
+    pub centre: Vec3A,
+}
+
+impl PartPrimitive {
+    /// The primitive placed by its part's world frame.
+    fn placed(&self, frame: &Affine3A) -> Affine3A {
+        let m = &frame.matrix3;
+        Affine3A {
+            matrix3: glam::Mat3A::from_cols(
+                m.x_axis * self.scale.x,
+                m.y_axis * self.scale.y,
+                m.z_axis * self.scale.z,
+            ),
+            translation: frame.transform_point3a(self.centre),
+        }
+    }
+
+    /// The lowest y of the primitive under its part's world frame, without placing it.
+    fn lowest_y(&self, frame: &Affine3A) -> f32 {
+        let m = &frame.matrix3;
+        let row_y = Vec3A::new(m.x_axis.y, m.y_axis.y, m.z_axis.y);
+        let centre_y = row_y.dot(self.centre) + frame.translation.y;
+        let reach = row_y * self.scale;
+        centre_y
+            - match self.shape {
+                Shape::Box => reach.abs().element_sum(),
+                Shape::Sphere => reach.length(),
+            }
+    }
 }
 
 /// A primitive placed in the world: `transform` maps the unit shape into world space.
@@ -124,29 +154,26 @@ impl Body {
             };
             out.parts[i] = parent * local;
         }
-        out.primitives.clear();
-        let (mut lowest, mut lowest_index) = (f32::MAX, 0);
-        for (index, primitive) in self.primitives.iter().enumerate() {
-            let transform = out.parts[primitive.part.index()] * primitive.local;
-            let bottom = lowest_point(primitive.shape, &transform);
-            if bottom < lowest {
-                (lowest, lowest_index) = (bottom, index);
-            }
-            out.primitives.push(PosedPrimitive {
-                part: primitive.part,
-                shape: primitive.shape,
-                transform,
-            });
-        }
+        // Ground contact from the part frames alone; the primitives are then placed once.
+        let (lowest, lowest_index) = self
+            .primitives
+            .iter()
+            .enumerate()
+            .map(|(index, p)| (p.lowest_y(&out.parts[p.part.index()]), index))
+            .fold((f32::MAX, 0), |a, b| if b.0 < a.0 { b } else { a });
         let lift = Vec3A::new(0.0, -lowest, 0.0);
         for frame in &mut out.parts {
             frame.translation += lift;
         }
-        for primitive in &mut out.primitives {
-            primitive.transform.translation += lift;
-        }
+        out.primitives.clear();
+        out.primitives
+            .extend(self.primitives.iter().map(|p| PosedPrimitive {
+                part: p.part,
+                shape: p.shape,
+                transform: p.placed(&out.parts[p.part.index()]),
+            }));
         out.base_y = out.parts[Part::Base.index()].translation.y - self.standing_base_height;
-        // Measured again on the lowest primitive after the lift, not assumed to be 0.
+        // Measured again on the lowest primitive once placed, not assumed to be 0.
         out.min_y = out
             .primitives
             .get(lowest_index)
@@ -232,12 +259,14 @@ fn part_primitives(s: &BodySize, part: Part) -> Vec<PartPrimitive> {
     let sphere = |radius: f32| PartPrimitive {
         part,
         shape: Shape::Sphere,
-        local: Affine3A::from_scale(Vec3::splat(radius)),
+        scale: Vec3A::splat(radius),
+        centre: Vec3A::ZERO,
     };
     let cuboid = |centre: Vec3, size: Vec3| PartPrimitive {
         part,
         shape: Shape::Box,
-        local: Affine3A::from_scale_rotation_translation(size / 2.0, glam::Quat::IDENTITY, centre),
+        scale: Vec3A::from(size / 2.0),
+        centre: centre.into(),
     };
     // A box hanging below the joint sphere of radius `joint`.
     let hanging = |joint: M, height: M, width: M, depth: f32| {
@@ -276,11 +305,8 @@ fn part_primitives(s: &BodySize, part: Part) -> Vec<PartPrimitive> {
                 PartPrimitive {
                     part,
                     shape: Shape::Sphere,
-                    local: Affine3A::from_scale_rotation_translation(
-                        Vec3::new(width, height, width) / 2.0,
-                        glam::Quat::IDENTITY,
-                        Vec3::new(0.0, joint + height / 2.0, 0.0),
-                    ),
+                    scale: Vec3A::new(width, height, width) / 2.0,
+                    centre: Vec3A::new(0.0, joint + height / 2.0, 0.0),
                 },
             ]
         }
@@ -393,6 +419,32 @@ mod tests {
         assert!((lowest_point(Shape::Box, &transform) - expected).abs() < 1e-6);
         let ellipsoid = Affine3A::from_scale(Vec3::new(3.0, 0.5, 2.0));
         assert!((lowest_point(Shape::Sphere, &ellipsoid) + 0.5).abs() < 1e-6);
+    }
+
+    #[test]
+    fn ground_contact_shortcut_agrees_with_the_placed_primitives() {
+        let body = body();
+        let mut pose = Pose::default();
+        for (i, part) in Part::ALL.into_iter().enumerate() {
+            pose.rotations[part.index()] =
+                Vec3::new(i as f32 * 17.0 - 90.0, i as f32 * 7.0, -(i as f32) * 11.0);
+        }
+        let posed = body.pose(&pose);
+        for (rest, placed) in body.part_primitives().iter().zip(&posed.primitives) {
+            let shortcut = rest.lowest_y(&posed.parts[rest.part.index()]);
+            let direct = lowest_point(placed.shape, &placed.transform);
+            assert!(
+                (shortcut - direct).abs() < 1e-5,
+                "{:?}: {shortcut} vs {direct}",
+                rest.part
+            );
+        }
+        let lowest = posed
+            .primitives
+            .iter()
+            .map(|p| lowest_point(p.shape, &p.transform))
+            .fold(f32::MAX, f32::min);
+        assert!(lowest.abs() < 1e-5 && posed.min_y.abs() < 1e-5);
     }
 
     #[test]

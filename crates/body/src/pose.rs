@@ -62,12 +62,20 @@ pub(crate) fn rotation_matrix(degrees: Vec3) -> Mat3A {
 /// platform's `sinf` + `cosf`, which dominate forward kinematics otherwise.
 pub(crate) fn sin_cos_degrees(degrees: f32) -> (f32, f32) {
     // Rounding by truncation: `f32::round` is a library call on baseline x86-64.
-    let quarter_turns = (degrees / 90.0 + 0.5f32.copysign(degrees)) as i32;
-    let x = (degrees - 90.0 * quarter_turns as f32).to_radians();
+    let quarter_turns = (degrees * (1.0 / 90.0) + 0.5f32.copysign(degrees)) as i32;
+    let x = (degrees - 90.0 * quarter_turns as f32) * (std::f32::consts::PI / 180.0);
     let x2 = x * x;
-    let sin = x * (1.0 - x2 / 6.0 * (1.0 - x2 / 20.0 * (1.0 - x2 / 42.0 * (1.0 - x2 / 72.0))));
-    let cos = 1.0
-        - x2 / 2.0 * (1.0 - x2 / 12.0 * (1.0 - x2 / 30.0 * (1.0 - x2 / 56.0 * (1.0 - x2 / 90.0))));
+    // Taylor coefficients as products, not divisions (a division costs ten multiplies).
+    const S: [f32; 4] = [-1.0 / 6.0, 1.0 / 120.0, -1.0 / 5040.0, 1.0 / 362_880.0];
+    const C: [f32; 5] = [
+        -1.0 / 2.0,
+        1.0 / 24.0,
+        -1.0 / 720.0,
+        1.0 / 40_320.0,
+        -1.0 / 3_628_800.0,
+    ];
+    let sin = x * (1.0 + x2 * (S[0] + x2 * (S[1] + x2 * (S[2] + x2 * S[3]))));
+    let cos = 1.0 + x2 * (C[0] + x2 * (C[1] + x2 * (C[2] + x2 * (C[3] + x2 * C[4]))));
     match quarter_turns.rem_euclid(4) {
         0 => (sin, cos),
         1 => (cos, -sin),
