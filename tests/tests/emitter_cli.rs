@@ -1,0 +1,85 @@
+//! `mannequin emitter`: the port list, and clear errors for bad arguments and bad ports.
+
+mod emitter_support;
+
+use e2e::{assert_clean_failure, mannequin, stdout_of};
+use emitter_support::pty;
+
+fn run(extra: &[&str]) -> String {
+    let mut args = vec!["emitter", "run"];
+    args.extend_from_slice(extra);
+    assert_clean_failure(&mannequin(&args))
+}
+
+#[test]
+fn list_prints_ports_or_says_there_are_none() {
+    let output = mannequin(&["emitter", "list"]);
+    assert!(output.status.success());
+    assert!(!stdout_of(&output).trim().is_empty());
+}
+
+#[test]
+fn bad_arguments_are_named() {
+    let port = ["--port", "/dev/null"];
+    let with = |extra: &[&'static str]| [&port[..], extra].concat();
+    assert!(run(&with(&["--protocol", "morse"])).contains("morse"));
+    assert!(
+        run(&with(&["--protocol", "bytes", "--vsync", "simulated:0"]))
+            .contains("simulated refresh rate")
+    );
+    assert!(run(&with(&["--protocol", "bytes", "--vsync", "presenter"])).contains("simulated:HZ"));
+    assert!(run(&with(&["--protocol", "bytes", "--left-byte", "0x1FF"])).contains("0x1FF"));
+    assert!(run(&with(&["--protocol", "bytes", "--seconds", "-1"])).contains("-1"));
+    let same = run(&with(&[
+        "--protocol",
+        "bytes",
+        "--left-byte",
+        "L",
+        "--right-byte",
+        "0x4c",
+    ]));
+    assert!(same.contains("both 0x4C"), "{same}");
+    let misplaced = run(&with(&["--protocol", "framed", "--left-byte", "1"]));
+    assert!(misplaced.contains("--protocol bytes"), "{misplaced}");
+    assert!(run(&with(&["--protocol", "lines", "--lines-left", "cts"])).contains("cts"));
+    assert!(run(&with(&["--protocol", "bytes", "--miss-every", "1"])).contains("miss-every"));
+}
+
+#[test]
+fn bad_ports_are_named_with_the_fix() {
+    let dir = tempfile::tempdir().unwrap();
+    let missing = dir.path().join("ttyUSB7");
+    let message = run(&["--port", missing.to_str().unwrap(), "--protocol", "bytes"]);
+    assert!(
+        message.contains("ttyUSB7") && message.contains("not found"),
+        "{message}"
+    );
+
+    let file = dir.path().join("capture.txt");
+    std::fs::write(&file, "not a port").unwrap();
+    let message = run(&["--port", file.to_str().unwrap(), "--protocol", "bytes"]);
+    assert!(
+        message.contains("capture.txt") && message.contains("regular file"),
+        "{message}"
+    );
+    assert_eq!(
+        std::fs::read_to_string(&file).unwrap(),
+        "not a port",
+        "the file is untouched"
+    );
+
+    let pty = pty();
+    let message = run(&["--port", &pty.path, "--protocol", "lines", "--seconds", "1"]);
+    assert!(
+        message.contains(&pty.path) && message.contains("DTR/RTS"),
+        "{message}"
+    );
+
+    // Someone else holds the port.
+    let _holder = serialport::new(pty.path.as_str(), 9600).open().unwrap();
+    let message = run(&["--port", &pty.path, "--protocol", "bytes", "--seconds", "1"]);
+    assert!(
+        message.contains("busy") && message.contains(&pty.path),
+        "{message}"
+    );
+}
