@@ -5,6 +5,7 @@ mod body_cmd;
 mod emitter_cmd;
 mod motion;
 mod render_cmd;
+mod scene;
 mod view;
 
 use clap::{Parser, Subcommand};

@@ -1,6 +1,460 @@
-#[derive(clap::Args)]
-pub struct RenderArgs {}
+//! `mannequin render`: frames of the animated body to PNG, headless, mono or stereo.
 
-pub fn run(_args: RenderArgs) -> anyhow::Result<()> {
-    anyhow::bail!("not built yet")
+use std::io::{IsTerminal, Write};
+use std::path::{Path, PathBuf};
+use std::str::FromStr;
+
+use anyhow::{bail, Context as _};
+use body::PosedBody;
+use render::{
+    Context, ContextOptions, OffscreenOptions, OffscreenRenderer, Output, RgbaImage, Screen,
+    StereoCamera,
+};
+
+use crate::motion::{Motion, MotionArgs};
+use crate::scene::{body_scene, default_camera};
+
+/// Frames per key interval (per clip second), the seed's FRAMES default.
+const FRAMES_PER_KEY: u32 = 20;
+/// Largest image side and pixel count accepted: beyond them a render is a mistake, not a
+/// picture (the device may allow even less).
+const MAX_SIDE: u32 = 16384;
+const MAX_PIXELS: u64 = 64 << 20;
+
+#[derive(clap::Args)]
+pub struct RenderArgs {
+    #[command(flatten)]
+    pub motion: MotionArgs,
+    /// The frame to render (20 frames per key interval; one walk cycle is frames 0..160).
+    #[arg(long, value_name = "F", conflicts_with = "frames")]
+    pub frame: Option<u64>,
+    /// Render frames A to B (B excluded; `A..=B` includes it) as a numbered PNG sequence
+    /// into the folder given by --out.
+    #[arg(long, value_name = "A..B")]
+    pub frames: Option<FrameRange>,
+    /// Size of each output image in pixels.
+    #[arg(long, value_name = "WxH", default_value = "1280x720")]
+    pub size: Size,
+    /// What to draw: one view, one eye, both eyes as two files, side by side, or a red-cyan
+    /// anaglyph.
+    #[arg(long, value_enum, default_value = "sbs")]
+    pub stereo: StereoMode,
+    /// World z of the zero-parallax plane (0 passes through the body; > 0 in front of it).
+    #[arg(
+        long,
+        value_name = "Z",
+        default_value_t = 0.0,
+        allow_negative_numbers = true
+    )]
+    pub zero_parallax_z: f32,
+    /// Overall separation of the two eyes, world units (default: comfortable for the body).
+    #[arg(long, value_name = "C", allow_negative_numbers = true)]
+    pub eye_separation: Option<f32>,
+    /// World z of the camera on the +z axis (default: the whole body in frame).
+    #[arg(long, value_name = "D", allow_negative_numbers = true)]
+    pub camera_distance: Option<f32>,
+    /// Turn the body about the vertical axis, degrees (the seed's rotation).
+    #[arg(
+        long,
+        value_name = "DEGREES",
+        default_value_t = 0.0,
+        allow_negative_numbers = true
+    )]
+    pub turn: f32,
+    /// Output PNG, or the folder for --frames.
+    #[arg(long, value_name = "PATH")]
+    pub out: PathBuf,
+    /// Use this Vulkan device (index or part of its name; also MANNEQUIN_DEVICE).
+    #[arg(long, value_name = "DEVICE")]
+    pub device: Option<String>,
+    /// Draw the two eyes in two passes even where multiview is available.
+    #[arg(long)]
+    pub two_passes: bool,
+}
+
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StereoMode {
+    Mono,
+    Left,
+    Right,
+    Pair,
+    Sbs,
+    Anaglyph,
+}
+
+impl StereoMode {
+    fn output(self) -> Output {
+        match self {
+            StereoMode::Mono => Output::Mono,
+            StereoMode::Left => Output::Left,
+            StereoMode::Right => Output::Right,
+            StereoMode::Pair => Output::Pair,
+            StereoMode::Sbs => Output::SideBySide,
+            StereoMode::Anaglyph => Output::Anaglyph,
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Size {
+    pub width: u32,
+    pub height: u32,
+}
+
+impl FromStr for Size {
+    type Err = String;
+
+    fn from_str(text: &str) -> Result<Size, String> {
+        let expected = || format!("`{text}` is not a size; expected WIDTHxHEIGHT, e.g. 1280x720");
+        let (w, h) = text.split_once(['x', 'X']).ok_or_else(expected)?;
+        let (width, height) = match (w.trim().parse::<u32>(), h.trim().parse::<u32>()) {
+            (Ok(width), Ok(height)) => (width, height),
+            _ => return Err(expected()),
+        };
+        if width == 0 || height == 0 {
+            return Err(format!(
+                "`{text}`: width and height must be at least 1 pixel"
+            ));
+        }
+        if width > MAX_SIDE || height > MAX_SIDE {
+            return Err(format!(
+                "`{text}`: each side must be at most {MAX_SIDE} pixels"
+            ));
+        }
+        if u64::from(width) * u64::from(height) > MAX_PIXELS {
+            return Err(format!(
+                "`{text}`: at most {} megapixels per image",
+                MAX_PIXELS >> 20
+            ));
+        }
+        Ok(Size { width, height })
+    }
+}
+
+/// Frames `start..end` (end excluded).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct FrameRange {
+    pub start: u64,
+    pub end: u64,
+}
+
+impl FromStr for FrameRange {
+    type Err = String;
+
+    fn from_str(text: &str) -> Result<FrameRange, String> {
+        let expected = || format!("`{text}` is not a frame range; expected A..B or A..=B");
+        let (start, end, inclusive) = match text.split_once("..=") {
+            Some((a, b)) => (a, b, true),
+            None => {
+                let (a, b) = text.split_once("..").ok_or_else(expected)?;
+                (a, b, false)
+            }
+        };
+        let (start, end) = match (start.trim().parse::<u64>(), end.trim().parse::<u64>()) {
+            (Ok(start), Ok(end)) => (start, end + u64::from(inclusive)),
+            _ => return Err(expected()),
+        };
+        if end <= start {
+            return Err(format!("`{text}`: the range holds no frame"));
+        }
+        Ok(FrameRange { start, end })
+    }
+}
+
+pub fn run(args: RenderArgs) -> anyhow::Result<()> {
+    let motion = Motion::load(&args.motion, FRAMES_PER_KEY)?;
+    let output = args.stereo.output();
+    let jobs = plan(&args)?;
+    let stature = motion.body.standing_height();
+    let camera = camera(&args, stature)?;
+    let ctx = Context::new(&ContextOptions {
+        device: args.device.clone(),
+        ..ContextOptions::default()
+    })?;
+    let mut renderer = OffscreenRenderer::new(
+        &ctx,
+        &OffscreenOptions {
+            width: args.size.width,
+            height: args.size.height,
+            output,
+            multiview: !args.two_passes,
+        },
+    )
+    .with_context(|| format!("--size {}x{}", args.size.width, args.size.height))?;
+    if output != Output::Mono {
+        warn_if_uncomfortable(&motion, &camera, &args, jobs.first().map_or(0, |j| j.frame));
+    }
+    let progress = progress_bar(jobs.len() as u64);
+    let mut posed = PosedBody::default();
+    for job in &jobs {
+        motion
+            .body
+            .pose_into(&motion.pose(job.frame, FRAMES_PER_KEY), &mut posed);
+        let images = renderer.render(&body_scene(&posed, stature), &camera)?;
+        for (image, path) in images.iter().zip(&job.paths) {
+            write_png(path, image)?;
+        }
+        progress.inc(1);
+    }
+    progress.finish_and_clear();
+    Ok(())
+}
+
+/// One frame and the files it becomes.
+struct Job {
+    frame: u64,
+    paths: Vec<PathBuf>,
+}
+
+/// The frames to render and their output paths, checked before any rendering.
+fn plan(args: &RenderArgs) -> anyhow::Result<Vec<Job>> {
+    let pair = args.stereo == StereoMode::Pair;
+    match args.frames {
+        None => {
+            let out = &args.out;
+            if out.is_dir() {
+                bail!(
+                    "--out {}: is a folder; give a PNG file name (or use --frames)",
+                    out.display()
+                );
+            }
+            check_folder(parent_of(out), out)?;
+            Ok(vec![Job {
+                frame: args.frame.unwrap_or(0),
+                paths: eye_paths(out, pair),
+            }])
+        }
+        Some(range) => {
+            let folder = &args.out;
+            if folder.exists() && !folder.is_dir() {
+                bail!(
+                    "--out {}: --frames writes into a folder, and this is a file",
+                    folder.display()
+                );
+            }
+            std::fs::create_dir_all(folder)
+                .with_context(|| format!("--out {}: cannot create the folder", folder.display()))?;
+            check_folder(folder, folder)?;
+            let digits = range.end.saturating_sub(1).to_string().len().max(4);
+            Ok((range.start..range.end)
+                .map(|frame| Job {
+                    frame,
+                    paths: eye_paths(&folder.join(format!("frame-{frame:0digits$}.png")), pair),
+                })
+                .collect())
+        }
+    }
+}
+
+fn parent_of(path: &Path) -> &Path {
+    match path.parent() {
+        Some(parent) if !parent.as_os_str().is_empty() => parent,
+        _ => Path::new("."),
+    }
+}
+
+/// Fails early when files cannot be created in `folder`, by creating (and removing) one.
+fn check_folder(folder: &Path, named: &Path) -> anyhow::Result<()> {
+    if !folder.is_dir() {
+        bail!(
+            "--out {}: folder {} does not exist",
+            named.display(),
+            folder.display()
+        );
+    }
+    tempfile::Builder::new()
+        .prefix(".mannequin-check")
+        .tempfile_in(folder)
+        .with_context(|| {
+            format!(
+                "--out {}: cannot write in {}",
+                named.display(),
+                folder.display()
+            )
+        })?;
+    Ok(())
+}
+
+/// `PATH`, or for a pair `PATH` with `-left` and `-right` before the extension.
+fn eye_paths(path: &Path, pair: bool) -> Vec<PathBuf> {
+    if !pair {
+        return vec![path.to_path_buf()];
+    }
+    let stem = path
+        .file_stem()
+        .unwrap_or_default()
+        .to_string_lossy()
+        .into_owned();
+    let extension = path
+        .extension()
+        .map(|e| format!(".{}", e.to_string_lossy()))
+        .unwrap_or_default();
+    ["left", "right"]
+        .map(|eye| path.with_file_name(format!("{stem}-{eye}{extension}")))
+        .to_vec()
+}
+
+fn camera(args: &RenderArgs, stature: f32) -> anyhow::Result<StereoCamera> {
+    let defaults = default_camera(stature);
+    let camera = StereoCamera {
+        zero_parallax_z: args.zero_parallax_z,
+        eye_separation: args.eye_separation.unwrap_or(defaults.eye_separation),
+        camera_distance: args.camera_distance.unwrap_or(defaults.camera_distance),
+        turn_deg: args.turn,
+        ..defaults
+    };
+    camera.check().map_err(|problem| {
+        anyhow::anyhow!(
+            "--zero-parallax-z {} --camera-distance {} --eye-separation {} --turn {}: {problem}",
+            camera.zero_parallax_z,
+            camera.camera_distance,
+            camera.eye_separation,
+            camera.turn_deg
+        )
+    })?;
+    Ok(camera)
+}
+
+/// A warning (not an error: the user may want it) when the scene's parallax would be
+/// uncomfortable on a typical monitor.
+fn warn_if_uncomfortable(motion: &Motion, camera: &StereoCamera, args: &RenderArgs, frame: u64) {
+    let posed = motion.body.pose(&motion.pose(frame, FRAMES_PER_KEY));
+    let scene = body_scene(&posed, motion.body.standing_height());
+    let aspect = args.size.width as f32 / args.size.height as f32;
+    // Side by side, each eye's image fills half the picture, and so half the screen.
+    let (aspect, screen) = match args.stereo {
+        StereoMode::Sbs => (
+            aspect * 0.5,
+            Screen {
+                width_mm: Screen::default().width_mm * 0.5,
+                ..Screen::default()
+            },
+        ),
+        _ => (aspect, Screen::default()),
+    };
+    if let Some(depth) = scene.depth_range(camera) {
+        let report = camera.check_parallax(depth, aspect, &screen);
+        if !report.comfortable() {
+            tracing::warn!(
+                "parallax beyond comfort on a {} mm wide screen seen from {} mm: nearest {:.1} mm, \
+                 farthest {:.1} mm (limits -{:.1} and +{:.1} mm); lower --eye-separation or move \
+                 --zero-parallax-z toward the body",
+                screen.width_mm,
+                screen.viewer_distance_mm,
+                report.nearest_mm,
+                report.farthest_mm,
+                report.negative_limit_mm,
+                report.positive_limit_mm
+            );
+        }
+    }
+}
+
+fn progress_bar(frames: u64) -> indicatif::ProgressBar {
+    if frames > 1 && std::io::stderr().is_terminal() {
+        indicatif::ProgressBar::new(frames)
+    } else {
+        indicatif::ProgressBar::hidden()
+    }
+}
+
+/// Writes a PNG through a temporary file in the same folder, renamed into place when
+/// complete: a failure never leaves a half-written file or clobbers the old one.
+fn write_png(path: &Path, image: &RgbaImage) -> anyhow::Result<()> {
+    let folder = parent_of(path);
+    let failed = || format!("writing {}", path.display());
+    let mut file = tempfile::Builder::new()
+        .prefix(".mannequin-")
+        .suffix(".png.tmp")
+        .tempfile_in(folder)
+        .with_context(failed)?;
+    {
+        let mut encoder = png::Encoder::new(
+            std::io::BufWriter::new(file.as_file_mut()),
+            image.width,
+            image.height,
+        );
+        encoder.set_color(png::ColorType::Rgba);
+        encoder.set_depth(png::BitDepth::Eight);
+        encoder.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
+        let mut writer = encoder.write_header().with_context(failed)?;
+        writer
+            .write_image_data(&image.pixels)
+            .with_context(failed)?;
+        writer.finish().with_context(failed)?;
+    }
+    file.as_file_mut().flush().with_context(failed)?;
+    // Temporary files are private (0600); the picture gets a normal file's permissions.
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        std::fs::set_permissions(file.path(), std::fs::Permissions::from_mode(0o644))
+            .with_context(failed)?;
+    }
+    file.persist(path)
+        .map_err(|e| e.error)
+        .with_context(failed)?;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sizes_parse_and_refuse_the_impossible() {
+        assert_eq!(
+            "640x480".parse::<Size>(),
+            Ok(Size {
+                width: 640,
+                height: 480
+            })
+        );
+        for bad in [
+            "0x480",
+            "640x0",
+            "640",
+            "axb",
+            "-1x5",
+            "20000x10",
+            "16000x16000",
+        ] {
+            assert!(bad.parse::<Size>().is_err(), "{bad}");
+        }
+    }
+
+    #[test]
+    fn frame_ranges_parse() {
+        assert_eq!(
+            "3..7".parse::<FrameRange>(),
+            Ok(FrameRange { start: 3, end: 7 })
+        );
+        assert_eq!(
+            "3..=7".parse::<FrameRange>(),
+            Ok(FrameRange { start: 3, end: 8 })
+        );
+        for bad in ["7..3", "3..3", "3", "a..b", "..4"] {
+            assert!(bad.parse::<FrameRange>().is_err(), "{bad}");
+        }
+    }
+
+    #[test]
+    fn a_pair_names_its_eyes_before_the_extension() {
+        let paths = eye_paths(Path::new("out/walk.png"), true);
+        assert_eq!(
+            paths,
+            vec![
+                PathBuf::from("out/walk-left.png"),
+                PathBuf::from("out/walk-right.png")
+            ]
+        );
+        assert_eq!(
+            eye_paths(Path::new("walk"), true)[1],
+            PathBuf::from("walk-right")
+        );
+        assert_eq!(
+            eye_paths(Path::new("walk.png"), false),
+            vec![PathBuf::from("walk.png")]
+        );
+    }
 }
