@@ -30,7 +30,8 @@ fn vulkan(call: &'static str) -> impl FnOnce(vk::Result) -> SwapchainError {
 pub fn required_instance_extensions(
     display: RawDisplayHandle,
 ) -> Result<Vec<&'static std::ffi::CStr>, SwapchainError> {
-    let names = ash_window::enumerate_required_extensions(display).map_err(SwapchainError::Surface)?;
+    let names =
+        ash_window::enumerate_required_extensions(display).map_err(SwapchainError::Surface)?;
     // SAFETY: ash-window returns pointers to static, NUL-terminated extension names.
     Ok(names
         .iter()
@@ -57,9 +58,13 @@ impl PresentMode {
     }
 
     pub fn parse(text: &str) -> Option<PresentMode> {
-        [PresentMode::Fifo, PresentMode::Mailbox, PresentMode::Immediate]
-            .into_iter()
-            .find(|mode| mode.name() == text)
+        [
+            PresentMode::Fifo,
+            PresentMode::Mailbox,
+            PresentMode::Immediate,
+        ]
+        .into_iter()
+        .find(|mode| mode.name() == text)
     }
 
     fn vk(self) -> vk::PresentModeKHR {
@@ -110,6 +115,8 @@ pub struct Swapchain {
     present_mode: PresentMode,
     /// Set by out-of-date or suboptimal results; the next acquire recreates first.
     stale: bool,
+    /// Counts (re)creations, so users can rebuild what depends on the images.
+    generation: u64,
 }
 
 /// What happened when asking for the next image.
@@ -153,6 +160,7 @@ impl Swapchain {
             requested_mode: present_mode,
             present_mode,
             stale: true,
+            generation: 0,
         };
         let checked = swapchain.check_support().and_then(|()| swapchain.rebuild());
         if let Err(error) = checked {
@@ -179,6 +187,11 @@ impl Swapchain {
         self.present_mode
     }
 
+    /// How many times the swapchain was built (1 after creation).
+    pub fn generation(&self) -> u64 {
+        self.generation
+    }
+
     pub fn image_count(&self) -> usize {
         self.images.len()
     }
@@ -188,7 +201,10 @@ impl Swapchain {
         // SAFETY: valid physical device and surface.
         unsafe {
             self.surface_loader
-                .get_physical_device_surface_present_modes(self.handles.physical_device, self.surface)
+                .get_physical_device_surface_present_modes(
+                    self.handles.physical_device,
+                    self.surface,
+                )
         }
         .map_err(vulkan("vkGetPhysicalDeviceSurfacePresentModesKHR"))
     }
@@ -368,14 +384,16 @@ impl Swapchain {
             .image_array_layers(1)
             .image_usage(usage)
             .image_sharing_mode(vk::SharingMode::EXCLUSIVE)
-            .pre_transform(if caps
-                .supported_transforms
-                .contains(vk::SurfaceTransformFlagsKHR::IDENTITY)
-            {
-                vk::SurfaceTransformFlagsKHR::IDENTITY
-            } else {
-                caps.current_transform
-            })
+            .pre_transform(
+                if caps
+                    .supported_transforms
+                    .contains(vk::SurfaceTransformFlagsKHR::IDENTITY)
+                {
+                    vk::SurfaceTransformFlagsKHR::IDENTITY
+                } else {
+                    caps.current_transform
+                },
+            )
             .composite_alpha(choose_alpha(caps.supported_composite_alpha))
             .present_mode(self.present_mode.vk())
             .clipped(true)
@@ -407,12 +425,15 @@ impl Swapchain {
                 .map_err(vulkan("vkCreateImageView"))?;
             self.views.push(view);
             // SAFETY: valid device.
-            let semaphore =
-                unsafe { h.device.create_semaphore(&vk::SemaphoreCreateInfo::default(), None) }
-                    .map_err(vulkan("vkCreateSemaphore"))?;
+            let semaphore = unsafe {
+                h.device
+                    .create_semaphore(&vk::SemaphoreCreateInfo::default(), None)
+            }
+            .map_err(vulkan("vkCreateSemaphore"))?;
             self.render_finished.push(semaphore);
         }
         self.stale = false;
+        self.generation += 1;
         Ok(())
     }
 
@@ -469,9 +490,10 @@ fn choose_format(formats: &[vk::SurfaceFormatKHR]) -> Option<vk::SurfaceFormatKH
         vk::Format::R8G8B8A8_UNORM,
     ];
     preferred.iter().find_map(|&format| {
-        formats.iter().copied().find(|f| {
-            f.format == format && f.color_space == vk::ColorSpaceKHR::SRGB_NONLINEAR
-        })
+        formats
+            .iter()
+            .copied()
+            .find(|f| f.format == format && f.color_space == vk::ColorSpaceKHR::SRGB_NONLINEAR)
     })
 }
 
@@ -517,7 +539,11 @@ mod tests {
 
     #[test]
     fn present_modes_round_trip_by_name() {
-        for mode in [PresentMode::Fifo, PresentMode::Mailbox, PresentMode::Immediate] {
+        for mode in [
+            PresentMode::Fifo,
+            PresentMode::Mailbox,
+            PresentMode::Immediate,
+        ] {
             assert_eq!(PresentMode::parse(mode.name()), Some(mode));
         }
         assert_eq!(PresentMode::parse("vsync"), None);

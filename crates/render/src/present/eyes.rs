@@ -142,7 +142,7 @@ impl EyeBook {
 
     /// The eye the next image must show: images alternate, starting with the left.
     pub fn next_eye(&self) -> Eye {
-        if (self.next_present_id - FIRST_PRESENT_ID) % 2 == 0 {
+        if (self.next_present_id - FIRST_PRESENT_ID).is_multiple_of(2) {
             Eye::Left
         } else {
             Eye::Right
@@ -313,10 +313,15 @@ mod tests {
         book.displayed(first, us(origin, 0), &mut out);
         // The second image shows two refreshes later: refresh 1 repeats the left image.
         book.displayed(second, us(origin, 2 * PERIOD_US + 100), &mut out);
-        let eyes: Vec<(u64, Eye, bool)> = out.iter().map(|r| (r.refresh, r.eye, r.repeated)).collect();
+        let eyes: Vec<(u64, Eye, bool)> =
+            out.iter().map(|r| (r.refresh, r.eye, r.repeated)).collect();
         assert_eq!(
             eyes,
-            vec![(0, Eye::Left, false), (1, Eye::Left, true), (2, Eye::Right, false)]
+            vec![
+                (0, Eye::Left, false),
+                (1, Eye::Left, true),
+                (2, Eye::Right, false)
+            ]
         );
         assert_eq!(book.stats().repeated_refreshes, 1);
         assert_eq!(book.stats().eye_sequence, "LLR");
@@ -403,7 +408,11 @@ mod tests {
                 if shutter != screen_eye {
                     outcome.swapped.push(blank);
                 }
-                let blind = if blank % 2 == 0 { Eye::Left } else { Eye::Right };
+                let blind = if blank % 2 == 0 {
+                    Eye::Left
+                } else {
+                    Eye::Right
+                };
                 if blind != screen_eye {
                     outcome.swapped_when_blindly_toggling += 1;
                 }

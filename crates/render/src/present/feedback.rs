@@ -182,7 +182,10 @@ mod tests {
     #[test]
     fn display_timing_ids_widen_to_the_newest_present() {
         assert_eq!(widen_present_id(5, 7), 5);
-        assert_eq!(widen_present_id(u32::MAX, (1 << 32) + 2), u64::from(u32::MAX));
+        assert_eq!(
+            widen_present_id(u32::MAX, (1 << 32) + 2),
+            u64::from(u32::MAX)
+        );
         assert_eq!(widen_present_id(1, (1 << 32) + 2), (1 << 32) + 1);
     }
 }

@@ -89,8 +89,8 @@ impl FrameSync {
     /// Ends recording and submits: waits for the image, signals its present semaphore.
     pub fn submit(&self, queue: vk::Queue, image: &SwapchainImage) -> Result<(), SwapchainError> {
         let waits = [self.image_acquired];
-        let stages = [vk::PipelineStageFlags::COLOR_ATTACHMENT_OUTPUT
-            | vk::PipelineStageFlags::TRANSFER];
+        let stages =
+            [vk::PipelineStageFlags::COLOR_ATTACHMENT_OUTPUT | vk::PipelineStageFlags::TRANSFER];
         let signals = [image.render_finished];
         let buffers = [self.command_buffer];
         let submit = vk::SubmitInfo::default()
@@ -176,16 +176,22 @@ pub fn transition(
 
 fn stage_access(layout: vk::ImageLayout) -> (vk::PipelineStageFlags, vk::AccessFlags) {
     match layout {
-        vk::ImageLayout::UNDEFINED => (vk::PipelineStageFlags::TOP_OF_PIPE, vk::AccessFlags::empty()),
-        vk::ImageLayout::TRANSFER_SRC_OPTIMAL => {
-            (vk::PipelineStageFlags::TRANSFER, vk::AccessFlags::TRANSFER_READ)
-        }
-        vk::ImageLayout::TRANSFER_DST_OPTIMAL => {
-            (vk::PipelineStageFlags::TRANSFER, vk::AccessFlags::TRANSFER_WRITE)
-        }
-        vk::ImageLayout::PRESENT_SRC_KHR => {
-            (vk::PipelineStageFlags::BOTTOM_OF_PIPE, vk::AccessFlags::empty())
-        }
+        vk::ImageLayout::UNDEFINED => (
+            vk::PipelineStageFlags::TOP_OF_PIPE,
+            vk::AccessFlags::empty(),
+        ),
+        vk::ImageLayout::TRANSFER_SRC_OPTIMAL => (
+            vk::PipelineStageFlags::TRANSFER,
+            vk::AccessFlags::TRANSFER_READ,
+        ),
+        vk::ImageLayout::TRANSFER_DST_OPTIMAL => (
+            vk::PipelineStageFlags::TRANSFER,
+            vk::AccessFlags::TRANSFER_WRITE,
+        ),
+        vk::ImageLayout::PRESENT_SRC_KHR => (
+            vk::PipelineStageFlags::BOTTOM_OF_PIPE,
+            vk::AccessFlags::empty(),
+        ),
         vk::ImageLayout::SHADER_READ_ONLY_OPTIMAL => (
             vk::PipelineStageFlags::FRAGMENT_SHADER,
             vk::AccessFlags::SHADER_READ,
@@ -243,8 +249,9 @@ impl Screenshot {
             extent: image.extent,
             format: image.format,
         };
-        let type_index = type_index
-            .ok_or_else(|| vulkan("finding host-visible memory")(vk::Result::ERROR_OUT_OF_HOST_MEMORY))?;
+        let type_index = type_index.ok_or_else(|| {
+            vulkan("finding host-visible memory")(vk::Result::ERROR_OUT_OF_HOST_MEMORY)
+        })?;
         let allocate = vk::MemoryAllocateInfo::default()
             .allocation_size(requirements.size)
             .memory_type_index(type_index);

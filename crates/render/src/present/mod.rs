@@ -7,6 +7,8 @@ mod feedback;
 mod frame;
 pub mod probe;
 
-pub use eyes::{letter, other, Eye, EyeBook, EyeStats, RefreshReport, TimingSource, SEQUENCE_LENGTH};
+pub use eyes::{
+    letter, other, Eye, EyeBook, EyeStats, RefreshReport, TimingSource, SEQUENCE_LENGTH,
+};
 pub use feedback::{Feedback, PresentLabel, DISPLAY_TIMING, PRESENT_ID, PRESENT_WAIT};
 pub use frame::{transition, FrameSync, Screenshot};

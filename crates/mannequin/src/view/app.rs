@@ -1,0 +1,608 @@
+//! The winit application: window, input, the frame loop, commands from the script, the menus
+//! and the keyboard, and what is written at exit.
+
+use std::io::Write as _;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::thread::JoinHandle;
+use std::time::Instant;
+
+use animation::{Clip, SeedWalk};
+use anyhow::Context as _;
+use body::{Body, BodySize, Measure, PosedBody, Profile};
+use render::present::{letter, RefreshReport};
+use render::{DepthRange, Scene, Screen, StereoCamera};
+use winit::application::ApplicationHandler;
+use winit::dpi::PhysicalSize;
+use winit::event::{ElementState, WindowEvent};
+use winit::event_loop::{ActiveEventLoop, ControlFlow, EventLoop};
+use winit::keyboard::ModifiersState;
+use winit::monitor::MonitorHandle;
+use winit::window::{Fullscreen, Window, WindowId};
+
+use super::command::{Command, StereoMode, Switch};
+use super::controls::Controls;
+use super::gpu::{FrameRequest, UiFrame, WindowGpu};
+use super::menu::{shortcut, Menus, Person, Shortcut};
+use super::publish::Publisher;
+use super::script::Script;
+use super::stats::{write_atomically, CpuTimes, RunFacts, ScriptError, Stats};
+use super::ViewArgs;
+use crate::motion::Motion;
+use crate::scene::{body_scene, default_camera};
+
+/// Below this, frame-sequential stereo flickers (60 Hz per eye is the floor).
+const MIN_STEREO_REFRESH_HZ: f64 = 100.0;
+
+pub fn run(args: ViewArgs) -> anyhow::Result<()> {
+    let event_loop = EventLoop::new().context("opening the display (is DISPLAY set?)")?;
+    event_loop.set_control_flow(ControlFlow::Poll);
+    let mut app = App::new(args)?;
+    event_loop
+        .run_app(&mut app)
+        .context("running the window's event loop")?;
+    app.finish()
+}
+
+/// The window and everything drawn in it; created once the event loop runs.
+struct Windowed {
+    // Dropped in this order: the GPU state before the window it presents to.
+    gpu: WindowGpu,
+    egui: egui_winit::State,
+    window: Arc<Window>,
+}
+
+struct App {
+    args: ViewArgs,
+    motion: Motion,
+    controls: Controls,
+    script: Option<Script>,
+    script_name: String,
+    script_errors: Vec<ScriptError>,
+    screenshots: Vec<String>,
+    /// Commands from the menus and keys, run at the start of the next frame.
+    pending: Vec<Command>,
+    screenshot_request: Option<PathBuf>,
+    menus: Menus,
+    modifiers: ModifiersState,
+    posed: PosedBody,
+    scene: Scene,
+    pairs_shown: u64,
+    publisher: Publisher,
+    refresh_log: Option<JoinHandle<anyhow::Result<()>>>,
+    emitter: Option<emitter::Driver>,
+    windowed: Option<Windowed>,
+    started: Instant,
+    cpu: CpuTimes,
+    error: Option<anyhow::Error>,
+}
+
+impl App {
+    fn new(args: ViewArgs) -> anyhow::Result<App> {
+        let motion = Motion::load(&args.motion, args.frames)?;
+        let emitter_config = args.emitter.config()?;
+        let mode = args.stereo.unwrap_or(if emitter_config.is_some() {
+            StereoMode::FrameSequential
+        } else {
+            StereoMode::Anaglyph
+        });
+        let mut controls = Controls::new(mode);
+        controls.frames = args.frames;
+        let (script, script_name) = match &args.script {
+            Some(path) => {
+                let text = std::fs::read_to_string(path)
+                    .with_context(|| format!("reading the script {}", path.display()))?;
+                (Some(Script::parse(&text)), path.display().to_string())
+            }
+            None => (None, String::new()),
+        };
+        let mut publisher = Publisher::default();
+        let emitter = match emitter_config {
+            Some(config) => {
+                let port = config.port.display().to_string();
+                let driver = emitter::Driver::start(config)
+                    .with_context(|| format!("starting the emitter on {port}"))?;
+                publisher.attach_emitter(driver.reporter());
+                tracing::info!(port, "emitter driven from the viewer's refresh reports");
+                Some(driver)
+            }
+            None => None,
+        };
+        let refresh_log = args
+            .refresh_log
+            .clone()
+            .map(|path| spawn_refresh_log(path, publisher.subscribe()));
+        Ok(App {
+            args,
+            motion,
+            controls,
+            script,
+            script_name,
+            script_errors: Vec::new(),
+            screenshots: Vec::new(),
+            pending: Vec::new(),
+            screenshot_request: None,
+            menus: Menus::default(),
+            modifiers: ModifiersState::empty(),
+            posed: PosedBody::default(),
+            scene: Scene::default(),
+            pairs_shown: 0,
+            publisher,
+            refresh_log,
+            emitter,
+            windowed: None,
+            started: Instant::now(),
+            cpu: CpuTimes::default(),
+            error: None,
+        })
+    }
+
+    /// After the event loop: last screenshot, stats, listeners, emitter.
+    fn finish(mut self) -> anyhow::Result<()> {
+        if let Some(windowed) = &mut self.windowed {
+            if let Some(written) = windowed.gpu.finish() {
+                self.note_screenshot(written);
+            }
+        }
+        let stats = self.windowed.as_ref().map(|w| {
+            let extent = w.gpu.extent();
+            let eyes = w.gpu.eye_stats();
+            Stats::new(
+                &eyes,
+                RunFacts {
+                    present_mode: w.gpu.present_mode().name(),
+                    stereo_mode: self.controls.effective_mode().name(),
+                    swap_eyes: self.controls.swap_eyes,
+                    extent: (extent.width, extent.height),
+                    swapchain_recreations: w.gpu.recreations,
+                    validation_enabled: w.gpu.validation_enabled(),
+                    validation_errors: w.gpu.validation_errors(),
+                    script_errors: &self.script_errors,
+                    screenshots: &self.screenshots,
+                    elapsed: self.started.elapsed(),
+                    cpu: &self.cpu,
+                },
+            )
+        });
+        // The GPU state and the window go before the listeners are told to stop.
+        self.windowed = None;
+        drop(std::mem::take(&mut self.publisher));
+        if let Some(log) = self.refresh_log.take() {
+            match log.join() {
+                Ok(result) => result?,
+                Err(_) => anyhow::bail!("the refresh log thread panicked"),
+            }
+        }
+        if let Some(driver) = self.emitter.take() {
+            let report = driver.stop().context("stopping the emitter")?;
+            tracing::info!("emitter: {report}");
+        }
+        if let (Some(stats), Some(path)) = (&stats, &self.args.stats) {
+            stats.write(path)?;
+        }
+        if let Some(error) = self.error {
+            return Err(error);
+        }
+        if let Some(stats) = stats {
+            tracing::info!(
+                frames = stats.frames_presented,
+                presents_per_second = format!("{:.1}", stats.presents_per_second),
+                eye_order = stats.eye_order,
+                validation_errors = stats.validation_errors,
+                "viewer closed"
+            );
+        }
+        Ok(())
+    }
+
+    fn fail(&mut self, event_loop: &ActiveEventLoop, error: anyhow::Error) {
+        self.error.get_or_insert(error);
+        event_loop.exit();
+    }
+
+    fn open_window(&mut self, event_loop: &ActiveEventLoop) -> anyhow::Result<()> {
+        let monitors: Vec<MonitorHandle> = event_loop.available_monitors().collect();
+        for (index, monitor) in monitors.iter().enumerate() {
+            tracing::info!(
+                index,
+                name = monitor.name().unwrap_or_default(),
+                refresh_hz = monitor
+                    .refresh_rate_millihertz()
+                    .map(|m| f64::from(m) / 1000.0),
+                "monitor"
+            );
+        }
+        let mut attributes = Window::default_attributes()
+            .with_title("Mannequin")
+            .with_inner_size(PhysicalSize::new(self.args.width, self.args.height));
+        if self.args.fullscreen {
+            let monitor = choose_monitor(&monitors, self.args.monitor.as_deref())?;
+            attributes = attributes.with_fullscreen(Some(Fullscreen::Borderless(monitor)));
+        }
+        let window = Arc::new(
+            event_loop
+                .create_window(attributes)
+                .context("creating the viewer window")?,
+        );
+        let gpu = WindowGpu::new(&window, self.args.present_mode)?;
+        self.warn_about_refresh(&gpu);
+        let context = egui::Context::default();
+        let egui = egui_winit::State::new(
+            context,
+            egui::ViewportId::ROOT,
+            &window,
+            Some(window.scale_factor() as f32),
+            None,
+            None,
+        );
+        self.started = Instant::now();
+        self.windowed = Some(Windowed { gpu, egui, window });
+        Ok(())
+    }
+
+    fn warn_about_refresh(&self, gpu: &WindowGpu) {
+        if self.controls.effective_mode() != StereoMode::FrameSequential {
+            return;
+        }
+        match gpu.refresh_period() {
+            Some(period) if 1.0 / period.as_secs_f64() < MIN_STEREO_REFRESH_HZ => tracing::warn!(
+                "the display refreshes at {:.1} Hz: frame-sequential stereo needs at least {} Hz \
+                 (60 per eye) or it flickers",
+                1.0 / period.as_secs_f64(),
+                MIN_STEREO_REFRESH_HZ
+            ),
+            Some(_) => {}
+            None => tracing::warn!("the display's refresh rate is unknown"),
+        }
+    }
+
+    /// One frame: commands, animation, menus, drawing, presenting, reports.
+    fn frame(&mut self, event_loop: &ActiveEventLoop) -> anyhow::Result<()> {
+        let frame_started = Instant::now();
+        self.run_due_commands(event_loop);
+        let Some(windowed) = self.windowed.as_ref() else {
+            return Ok(());
+        };
+        let mode = self.controls.effective_mode();
+        let extent = windowed.gpu.extent();
+        let new_pair = mode != StereoMode::FrameSequential
+            || windowed.gpu.next_eye() == render::Eye::Left
+            || !windowed.gpu.has_pair(mode);
+        if new_pair {
+            if self.pairs_shown > 0 {
+                let cycle = self.motion.clip.frame_count(self.controls.frames, 1);
+                self.controls.advance(cycle);
+            }
+            self.pairs_shown += 1;
+            let pose = self.motion.pose(self.controls.frame, self.controls.frames);
+            self.motion.body.pose_into(&pose, &mut self.posed);
+            self.scene = body_scene(&self.posed, self.motion.body.standing_height());
+        }
+        let camera = self.camera(mode, extent);
+        let Some(windowed) = self.windowed.as_mut() else {
+            return Ok(());
+        };
+        let ui = draw_menus(
+            windowed,
+            &mut self.menus,
+            &self.controls,
+            &self.motion.profile,
+            &mut self.pending,
+        );
+        let outcome = windowed.gpu.frame(FrameRequest {
+            scene: &self.scene,
+            camera,
+            mode,
+            swap_eyes: self.controls.swap_eyes,
+            new_pair,
+            ui: Some(ui),
+            screenshot: self.screenshot_request.take(),
+        })?;
+        let presented = windowed.gpu.eye_stats().presents;
+        for report in &outcome.reports {
+            self.publisher.publish(report);
+        }
+        if let Some(written) = outcome.screenshot_written {
+            self.note_screenshot(written);
+        }
+        if outcome.presented.is_some() {
+            self.cpu
+                .record(frame_started.elapsed().saturating_sub(outcome.waited));
+            if let Some(script) = &mut self.script {
+                script.frame_presented();
+            }
+            if self.args.exit_after_frames.is_some_and(|n| presented >= n) {
+                event_loop.exit();
+            }
+        }
+        Ok(())
+    }
+
+    fn camera(&self, mode: StereoMode, extent: render::ash::vk::Extent2D) -> StereoCamera {
+        let width = if mode == StereoMode::SideBySide {
+            extent.width / 2
+        } else {
+            extent.width
+        };
+        let aspect = width.max(1) as f32 / extent.height.max(1) as f32;
+        let base = StereoCamera {
+            turn_deg: self.controls.rotation_degrees,
+            ..default_camera(self.motion.body.standing_height())
+        };
+        let depth = self.scene.depth_range(&base).unwrap_or(DepthRange {
+            nearest_z: base.zero_parallax_z,
+            farthest_z: base.zero_parallax_z,
+        });
+        self.controls
+            .camera(&base, depth, aspect, &Screen::default())
+    }
+
+    fn run_due_commands(&mut self, event_loop: &ActiveEventLoop) {
+        let due = self.script.as_mut().map(Script::due).unwrap_or_default();
+        let last_lines = !due.is_empty() && self.script.as_ref().is_some_and(Script::finished);
+        for line in due {
+            match line.command {
+                Ok(command) => {
+                    if let Err(error) = self.execute(command, event_loop) {
+                        self.script_error(line.number, format!("{error:#}"));
+                    }
+                }
+                Err(error) => self.script_error(line.number, error.to_string()),
+            }
+        }
+        if last_lines {
+            tracing::info!("{}: every line has run", self.script_name);
+        }
+        for command in std::mem::take(&mut self.pending) {
+            if let Err(error) = self.execute(command, event_loop) {
+                tracing::warn!("{error:#}");
+                self.menus.message = Some(format!("{error:#}"));
+            }
+        }
+    }
+
+    fn script_error(&mut self, line: usize, message: String) {
+        tracing::warn!("{}:{line}: {message}", self.script_name);
+        self.script_errors.push(ScriptError { line, message });
+    }
+
+    fn note_screenshot(&mut self, written: anyhow::Result<PathBuf>) {
+        match written {
+            Ok(path) => {
+                tracing::info!("screenshot written to {}", path.display());
+                self.screenshots.push(path.display().to_string());
+            }
+            Err(error) => {
+                tracing::warn!("screenshot failed: {error:#}");
+                self.menus.message = Some(format!("screenshot failed: {error:#}"));
+            }
+        }
+    }
+
+    /// Runs one command; an error says what was wrong and changes nothing.
+    fn execute(&mut self, command: Command, event_loop: &ActiveEventLoop) -> anyhow::Result<()> {
+        match command {
+            Command::Control(control) => self.controls.apply(control),
+            Command::Size { measure, value } => {
+                let measure = Measure::from_name(&measure).with_context(|| {
+                    let names: Vec<&str> = Measure::ALL.iter().map(|m| m.name()).collect();
+                    format!(
+                        "unknown measure `{measure}`; expected one of: {}",
+                        names.join(", ")
+                    )
+                })?;
+                let mut profile = self.motion.profile.clone();
+                profile.size.set(measure, value)?;
+                profile.check_plausible().map_err(anyhow::Error::msg)?;
+                self.set_profile(profile);
+            }
+            Command::SizeRestore => {
+                let mut profile = self.motion.profile.clone();
+                profile.size = BodySize::default();
+                self.set_profile(profile);
+            }
+            Command::BodyName(name) => {
+                let mut profile = self.motion.profile.clone();
+                profile.name = name;
+                profile.check_plausible().map_err(anyhow::Error::msg)?;
+                self.motion.profile = profile;
+            }
+            Command::BodyLoad(path) => self.set_profile(Profile::load(&path)?),
+            Command::BodySave(path) => {
+                self.motion.profile.save(&path)?;
+                tracing::info!("body profile saved to {}", path.display());
+            }
+            Command::DataLoad(path) => {
+                let clip = SeedWalk::load(&path)?.to_clip(&file_stem(&path));
+                self.set_clip(clip, &path);
+            }
+            Command::ClipLoad(path) => {
+                let clip = Clip::load(&path)?;
+                self.set_clip(clip, &path);
+            }
+            Command::Wait(_) => {}
+            Command::Screenshot(path) => self.screenshot_request = Some(path),
+            Command::Resize { width, height } => {
+                let windowed = self.windowed.as_mut().context("no window to resize")?;
+                let size = PhysicalSize::new(width, height);
+                if let Some(size) = windowed.window.request_inner_size(size) {
+                    windowed.gpu.resize(size.width, size.height);
+                }
+            }
+            Command::Fullscreen(switch) => {
+                let windowed = self.windowed.as_ref().context("no window")?;
+                let on = match switch {
+                    Switch::On => true,
+                    Switch::Off => false,
+                    Switch::Toggle => windowed.window.fullscreen().is_none(),
+                };
+                let monitors: Vec<MonitorHandle> = event_loop.available_monitors().collect();
+                let target = if on {
+                    Some(Fullscreen::Borderless(choose_monitor(
+                        &monitors,
+                        self.args.monitor.as_deref(),
+                    )?))
+                } else {
+                    None
+                };
+                windowed.window.set_fullscreen(target);
+            }
+            Command::Quit => event_loop.exit(),
+        }
+        Ok(())
+    }
+
+    fn set_profile(&mut self, profile: Profile) {
+        self.motion.body = Body::new(profile.size.clone());
+        self.motion.profile = profile;
+        self.pairs_shown = self.pairs_shown.min(1);
+    }
+
+    fn set_clip(&mut self, clip: Clip, path: &Path) {
+        if let Some(gap) = clip.closure_gap() {
+            tracing::warn!("{}: {gap}", path.display());
+        }
+        self.motion.clip = clip;
+        self.controls.frame = 0;
+    }
+
+    fn key(&mut self, key: &winit::keyboard::Key) {
+        match shortcut(key, self.modifiers) {
+            Some(Shortcut::Command(command)) => self.pending.push(command),
+            Some(Shortcut::SizeDialog) => self.menus.open_size_dialog(&Person {
+                name: &self.motion.profile.name,
+                size: &self.motion.profile.size,
+            }),
+            None => {}
+        }
+    }
+}
+
+impl ApplicationHandler for App {
+    fn resumed(&mut self, event_loop: &ActiveEventLoop) {
+        if self.windowed.is_none() && self.error.is_none() {
+            if let Err(error) = self.open_window(event_loop) {
+                self.fail(event_loop, error);
+            }
+        }
+    }
+
+    fn window_event(&mut self, event_loop: &ActiveEventLoop, _id: WindowId, event: WindowEvent) {
+        let Some(windowed) = self.windowed.as_mut() else {
+            return;
+        };
+        let consumed = windowed
+            .egui
+            .on_window_event(&windowed.window, &event)
+            .consumed;
+        match event {
+            WindowEvent::CloseRequested => event_loop.exit(),
+            WindowEvent::Resized(size) => windowed.gpu.resize(size.width, size.height),
+            WindowEvent::ModifiersChanged(modifiers) => self.modifiers = modifiers.state(),
+            WindowEvent::KeyboardInput { event, .. }
+                if event.state == ElementState::Pressed
+                    && !consumed
+                    && !windowed.egui.egui_ctx().egui_wants_keyboard_input() =>
+            {
+                self.key(&event.logical_key);
+            }
+            WindowEvent::RedrawRequested => {
+                if let Err(error) = self.frame(event_loop) {
+                    self.fail(event_loop, error);
+                }
+            }
+            _ => {}
+        }
+    }
+
+    fn about_to_wait(&mut self, _event_loop: &ActiveEventLoop) {
+        if let Some(windowed) = &self.windowed {
+            windowed.window.request_redraw();
+        }
+    }
+}
+
+/// Runs egui for this frame: the menus' commands go to `pending`.
+fn draw_menus(
+    windowed: &mut Windowed,
+    menus: &mut Menus,
+    controls: &Controls,
+    profile: &Profile,
+    pending: &mut Vec<Command>,
+) -> UiFrame {
+    let input = windowed.egui.take_egui_input(&windowed.window);
+    let person = Person {
+        name: &profile.name,
+        size: &profile.size,
+    };
+    let context = windowed.egui.egui_ctx().clone();
+    let output = context.run_ui(input, |ui| {
+        pending.extend(menus.show(ui, controls, &person))
+    });
+    windowed
+        .egui
+        .handle_platform_output(&windowed.window, output.platform_output);
+    UiFrame {
+        primitives: context.tessellate(output.shapes, output.pixels_per_point),
+        textures: output.textures_delta,
+        pixels_per_point: output.pixels_per_point,
+    }
+}
+
+/// The monitor called `wanted` (an index from the start-up log, or part of a name), or the
+/// first one.
+fn choose_monitor(
+    monitors: &[MonitorHandle],
+    wanted: Option<&str>,
+) -> anyhow::Result<Option<MonitorHandle>> {
+    let Some(wanted) = wanted else {
+        return Ok(monitors.first().cloned());
+    };
+    let by_index = wanted.parse::<usize>().ok().and_then(|i| monitors.get(i));
+    let by_name = || {
+        monitors.iter().find(|m| {
+            m.name()
+                .is_some_and(|n| n.to_lowercase().contains(&wanted.to_lowercase()))
+        })
+    };
+    match by_index.or_else(by_name) {
+        Some(monitor) => Ok(Some(monitor.clone())),
+        None => {
+            let names: Vec<String> = monitors
+                .iter()
+                .enumerate()
+                .map(|(i, m)| format!("{i}: {}", m.name().unwrap_or_default()))
+                .collect();
+            anyhow::bail!("--monitor `{wanted}` matches none of: {}", names.join(", "))
+        }
+    }
+}
+
+/// Writes each refresh report as a JSON line, on a thread of its own, into a temporary file
+/// renamed into place when the viewer closes.
+fn spawn_refresh_log(
+    path: PathBuf,
+    reports: std::sync::mpsc::Receiver<RefreshReport>,
+) -> JoinHandle<anyhow::Result<()>> {
+    std::thread::spawn(move || {
+        let origin = Instant::now();
+        let mut text = Vec::new();
+        for report in reports {
+            let line = serde_json::json!({
+                "refresh": report.refresh,
+                "eye": letter(report.eye).to_string(),
+                "seconds": report.at.saturating_duration_since(origin).as_secs_f64(),
+                "repeated": report.repeated,
+                "observed": report.observed,
+            });
+            writeln!(text, "{line}")?;
+        }
+        write_atomically(&path, &text)
+            .with_context(|| format!("writing the refresh log {}", path.display()))
+    })
+}
+
+fn file_stem(path: &Path) -> String {
+    path.file_stem()
+        .map_or_else(|| "data".into(), |s| s.to_string_lossy().into_owned())
+}

@@ -1,0 +1,330 @@
+//! The viewer's named commands: every menu item and shortcut is one, and scripts are lines of them.
+
+use std::fmt;
+use std::path::PathBuf;
+
+use Control as C;
+
+/// How the two eyes' images reach the screen.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StereoMode {
+    /// Left image on one refresh, right on the next (shutter glasses).
+    FrameSequential,
+    /// Red left, cyan right, in one image.
+    Anaglyph,
+    /// Left half / right half.
+    SideBySide,
+    /// One eye only.
+    Mono,
+}
+
+impl StereoMode {
+    pub const ALL: [StereoMode; 4] = [
+        StereoMode::FrameSequential,
+        StereoMode::Anaglyph,
+        StereoMode::SideBySide,
+        StereoMode::Mono,
+    ];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            StereoMode::FrameSequential => "frame-sequential",
+            StereoMode::Anaglyph => "anaglyph",
+            StereoMode::SideBySide => "sbs",
+            StereoMode::Mono => "mono",
+        }
+    }
+
+    pub fn parse(text: &str) -> Option<StereoMode> {
+        StereoMode::ALL.into_iter().find(|mode| mode.name() == text)
+    }
+}
+
+impl fmt::Display for StereoMode {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Switch {
+    On,
+    Off,
+    Toggle,
+}
+
+/// One step up or down of a setting.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Step {
+    Up,
+    Down,
+}
+
+/// A change to the viewer's settings (see [`super::controls::Controls`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Control {
+    Rotation(Switch),
+    RotationSpeed(Step),
+    Animation(Switch),
+    /// More or fewer frames between keyframes, in steps of 2.
+    Frames(Step),
+    Zoom(Step),
+    Stereo(Switch),
+    StereoMode(StereoMode),
+    Magnitude(Step),
+    Balance(Step),
+    SwapEyes,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum Command {
+    Control(Control),
+    /// `size <measure> <value>`: one measure of the body, in its units.
+    Size {
+        measure: String,
+        value: f32,
+    },
+    SizeRestore,
+    /// `name <text>`: the person's name (the size dialog's Name field).
+    BodyName(String),
+    BodyLoad(PathBuf),
+    BodySave(PathBuf),
+    DataLoad(PathBuf),
+    ClipLoad(PathBuf),
+    /// Let this many frames be presented before the next script line.
+    Wait(u32),
+    Screenshot(PathBuf),
+    Resize {
+        width: u32,
+        height: u32,
+    },
+    Fullscreen(Switch),
+    Quit,
+}
+
+/// What a script line or typed command got wrong.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum ParseError {
+    #[error("unknown command `{0}`; the commands are: {USAGE}")]
+    Unknown(String),
+    #[error("`{command}` expects {expected}, got `{got}`")]
+    BadArgument {
+        command: String,
+        expected: &'static str,
+        got: String,
+    },
+}
+
+/// The commands a script may use, for error messages and docs/viewer.md.
+pub const USAGE: &str = "rotation on|off|toggle|faster|slower, animation on|off|toggle, frames more|fewer, \
+zoom in|out, stereo on|off|toggle, stereo mode frame-sequential|anaglyph|sbs|mono, stereo magnitude +|-, \
+stereo balance +|-, swap-eyes, size <measure> <value>, size restore, name TEXT, body load|save FILE, data load FILE, \
+clip load FILE, wait N, screenshot FILE.png, resize W H, fullscreen on|off|toggle, quit";
+
+impl Command {
+    /// Parses one command; words are separated by whitespace, file names are the rest of the line.
+    pub fn parse(line: &str) -> Result<Command, ParseError> {
+        let words: Vec<&str> = line.split_whitespace().collect();
+        let bad = |expected: &'static str| ParseError::BadArgument {
+            command: words.first().copied().unwrap_or_default().to_string(),
+            expected,
+            got: words[1..].join(" "),
+        };
+        let rest_path = |skip: usize, expected: &'static str| -> Result<PathBuf, ParseError> {
+            let rest = words.get(skip..).unwrap_or_default().join(" ");
+            if rest.is_empty() {
+                Err(bad(expected))
+            } else {
+                Ok(PathBuf::from(rest))
+            }
+        };
+        match words.as_slice() {
+            ["rotation", "faster"] => Ok(Command::Control(C::RotationSpeed(Step::Up))),
+            ["rotation", "slower"] => Ok(Command::Control(C::RotationSpeed(Step::Down))),
+            ["rotation", switch] => parse_switch(switch)
+                .map(|v| Command::Control(C::Rotation(v)))
+                .ok_or_else(|| bad("on, off, toggle, faster or slower")),
+            ["animation", switch] => parse_switch(switch)
+                .map(|v| Command::Control(C::Animation(v)))
+                .ok_or_else(|| bad("on, off or toggle")),
+            ["frames", "more"] => Ok(Command::Control(C::Frames(Step::Up))),
+            ["frames", "fewer"] => Ok(Command::Control(C::Frames(Step::Down))),
+            ["zoom", "in"] => Ok(Command::Control(C::Zoom(Step::Up))),
+            ["zoom", "out"] => Ok(Command::Control(C::Zoom(Step::Down))),
+            ["stereo", "mode", mode] => StereoMode::parse(mode)
+                .map(|v| Command::Control(C::StereoMode(v)))
+                .ok_or_else(|| bad("mode frame-sequential, anaglyph, sbs or mono")),
+            ["stereo", "magnitude", step] => parse_step(step)
+                .map(|v| Command::Control(C::Magnitude(v)))
+                .ok_or_else(|| bad("magnitude + or -")),
+            ["stereo", "balance", step] => parse_step(step)
+                .map(|v| Command::Control(C::Balance(v)))
+                .ok_or_else(|| bad("balance + or -")),
+            ["stereo", switch] => parse_switch(switch)
+                .map(|v| Command::Control(C::Stereo(v)))
+                .ok_or_else(|| bad("on, off, toggle, mode, magnitude or balance")),
+            ["swap-eyes"] => Ok(Command::Control(C::SwapEyes)),
+            ["size", "restore"] => Ok(Command::SizeRestore),
+            ["size", measure, value] => value
+                .parse::<f32>()
+                .ok()
+                .filter(|v| v.is_finite() && *v > 0.0)
+                .map(|value| Command::Size {
+                    measure: measure.to_string(),
+                    value,
+                })
+                .ok_or_else(|| bad("a measure name and a positive number")),
+            ["name", ..] if words.len() > 1 => Ok(Command::BodyName(words[1..].join(" "))),
+            ["body", "load", ..] => rest_path(2, "load FILE or save FILE").map(Command::BodyLoad),
+            ["body", "save", ..] => rest_path(2, "load FILE or save FILE").map(Command::BodySave),
+            ["data", "load", ..] => rest_path(2, "load FILE").map(Command::DataLoad),
+            ["clip", "load", ..] => rest_path(2, "load FILE").map(Command::ClipLoad),
+            ["wait", frames] => frames
+                .parse::<u32>()
+                .ok()
+                .map(Command::Wait)
+                .ok_or_else(|| bad("a whole number of frames")),
+            ["screenshot", ..] => rest_path(1, "a file name").map(Command::Screenshot),
+            ["resize", width, height] => match (width.parse::<u32>(), height.parse::<u32>()) {
+                (Ok(width), Ok(height)) if width > 0 && height > 0 => {
+                    Ok(Command::Resize { width, height })
+                }
+                _ => Err(bad("a width and a height in pixels, above 0")),
+            },
+            ["fullscreen", switch] => parse_switch(switch)
+                .map(Command::Fullscreen)
+                .ok_or_else(|| bad("on, off or toggle")),
+            ["quit"] => Ok(Command::Quit),
+            [first, ..]
+                if [
+                    "rotation",
+                    "animation",
+                    "frames",
+                    "zoom",
+                    "stereo",
+                    "size",
+                    "name",
+                    "body",
+                    "data",
+                    "clip",
+                    "wait",
+                    "resize",
+                    "fullscreen",
+                ]
+                .contains(first) =>
+            {
+                Err(bad("the arguments listed in docs/viewer.md"))
+            }
+            _ => Err(ParseError::Unknown(line.trim().to_string())),
+        }
+    }
+}
+
+fn parse_switch(word: &str) -> Option<Switch> {
+    match word {
+        "on" => Some(Switch::On),
+        "off" => Some(Switch::Off),
+        "toggle" => Some(Switch::Toggle),
+        _ => None,
+    }
+}
+
+fn parse_step(word: &str) -> Option<Step> {
+    match word {
+        "+" => Some(Step::Up),
+        "-" => Some(Step::Down),
+        _ => None,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_documented_example_parses() {
+        let cases = [
+            ("rotation on", Command::Control(C::Rotation(Switch::On))),
+            (
+                "rotation faster",
+                Command::Control(C::RotationSpeed(Step::Up)),
+            ),
+            ("animation off", Command::Control(C::Animation(Switch::Off))),
+            ("frames more", Command::Control(C::Frames(Step::Up))),
+            ("frames fewer", Command::Control(C::Frames(Step::Down))),
+            ("zoom in", Command::Control(C::Zoom(Step::Up))),
+            (
+                "stereo mode anaglyph",
+                Command::Control(C::StereoMode(StereoMode::Anaglyph)),
+            ),
+            (
+                "stereo magnitude +",
+                Command::Control(C::Magnitude(Step::Up)),
+            ),
+            ("stereo balance -", Command::Control(C::Balance(Step::Down))),
+            (
+                "size torso_height 0.9",
+                Command::Size {
+                    measure: "torso_height".into(),
+                    value: 0.9,
+                },
+            ),
+            ("size restore", Command::SizeRestore),
+            (
+                "body load my body.toml",
+                Command::BodyLoad("my body.toml".into()),
+            ),
+            ("data load data.txt", Command::DataLoad("data.txt".into())),
+            ("swap-eyes", Command::Control(C::SwapEyes)),
+            ("name Ann  Lee", Command::BodyName("Ann Lee".into())),
+            ("wait 30", Command::Wait(30)),
+            ("screenshot a.png", Command::Screenshot("a.png".into())),
+            (
+                "resize 640 360",
+                Command::Resize {
+                    width: 640,
+                    height: 360,
+                },
+            ),
+            ("  stereo   off ", Command::Control(C::Stereo(Switch::Off))),
+        ];
+        for (line, expected) in cases {
+            assert_eq!(Command::parse(line), Ok(expected), "{line}");
+        }
+    }
+
+    #[test]
+    fn bad_values_and_unknown_commands_are_errors_that_name_them() {
+        assert_eq!(
+            Command::parse("fly away"),
+            Err(ParseError::Unknown("fly away".into()))
+        );
+        for line in [
+            "rotation sideways",
+            "wait soon",
+            "wait -3",
+            "size torso_height -1",
+            "size torso_height nan",
+            "resize 0 10",
+            "stereo mode quad-buffer",
+            "stereo magnitude ++",
+            "screenshot",
+            "body load",
+            "zoom",
+            "name",
+        ] {
+            let error = Command::parse(line).expect_err(line);
+            assert!(
+                matches!(error, ParseError::BadArgument { .. }),
+                "{line}: {error}"
+            );
+        }
+        let message = Command::parse("stereo mode quad-buffer")
+            .expect_err("bad mode")
+            .to_string();
+        assert!(
+            message.contains("quad-buffer") && message.contains("anaglyph"),
+            "{message}"
+        );
+    }
+}

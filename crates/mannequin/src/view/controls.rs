@@ -1,0 +1,334 @@
+//! The viewer's settings, changed only through [`Command`]s, and the stereo camera they imply.
+
+use render::{DepthRange, Screen, StereoCamera};
+
+use super::command::{Control, Step, StereoMode, Switch};
+
+/// The seed's default: 20 frames between keyframes, changed in steps of 2.
+pub const DEFAULT_FRAMES: u32 = 20;
+const FRAMES_STEP: u32 = 2;
+const MIN_FRAMES: u32 = 2;
+const MAX_FRAMES: u32 = 200;
+
+const DEFAULT_ROTATION_DEGREES_PER_STEP: f32 = 1.0;
+const ROTATION_FACTOR: f32 = 1.5;
+const MIN_ROTATION: f32 = 0.1;
+const MAX_ROTATION: f32 = 20.0;
+
+const ZOOM_FACTOR: f32 = 1.25;
+const MIN_ZOOM: f32 = 0.25;
+const MAX_ZOOM: f32 = 4.0;
+
+const MAGNITUDE_FACTOR: f32 = 1.25;
+const MIN_MAGNITUDE: f32 = 0.1;
+const MAX_MAGNITUDE: f32 = 4.0;
+
+/// The seed's parallax balance: 1 puts zero parallax on the plane through the body.
+const DEFAULT_BALANCE: f32 = 1.0;
+const BALANCE_STEP: f32 = 0.1;
+const MAX_BALANCE: f32 = 2.0;
+
+/// Everything the seed's menus could change, plus ours.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Controls {
+    pub rotation_on: bool,
+    /// Degrees about the vertical axis per animation step.
+    pub rotation_speed: f32,
+    pub rotation_degrees: f32,
+    pub animation_on: bool,
+    /// Frames per key interval (even).
+    pub frames: u32,
+    /// The animation frame within the clip's cycle, at `frames` per key interval.
+    pub frame: u64,
+    /// > 1 brings the camera closer.
+    pub zoom: f32,
+    pub stereo_on: bool,
+    /// The stereo mode used while stereo is on.
+    pub stereo_mode: StereoMode,
+    /// Scales the eye separation the comfort rule allows.
+    pub magnitude: f32,
+    /// Scales the frusta's asymmetry: 0 puts everything in front of the screen, 1 puts zero
+    /// parallax through the body, more pushes it behind.
+    pub balance: f32,
+    pub swap_eyes: bool,
+}
+
+impl Controls {
+    pub fn new(stereo_mode: StereoMode) -> Self {
+        Controls {
+            rotation_on: false,
+            rotation_speed: DEFAULT_ROTATION_DEGREES_PER_STEP,
+            rotation_degrees: 0.0,
+            animation_on: true,
+            frames: DEFAULT_FRAMES,
+            frame: 0,
+            zoom: 1.0,
+            stereo_on: stereo_mode != StereoMode::Mono,
+            stereo_mode,
+            magnitude: 1.0,
+            balance: DEFAULT_BALANCE,
+            swap_eyes: false,
+        }
+    }
+
+    /// The mode actually shown: mono while stereo is off.
+    pub fn effective_mode(&self) -> StereoMode {
+        if self.stereo_on {
+            self.stereo_mode
+        } else {
+            StereoMode::Mono
+        }
+    }
+
+    pub fn apply(&mut self, control: Control) {
+        match control {
+            Control::Rotation(switch) => set(&mut self.rotation_on, switch),
+            Control::RotationSpeed(step) => {
+                self.rotation_speed = scale(
+                    self.rotation_speed,
+                    ROTATION_FACTOR,
+                    step,
+                    MIN_ROTATION,
+                    MAX_ROTATION,
+                )
+            }
+            Control::Animation(switch) => set(&mut self.animation_on, switch),
+            Control::Frames(step) => {
+                let old = self.frames;
+                self.frames = match step {
+                    Step::Up => (old + FRAMES_STEP).min(MAX_FRAMES),
+                    Step::Down => old.saturating_sub(FRAMES_STEP).max(MIN_FRAMES),
+                };
+                // Keep the place in the walk: the same fraction of the cycle.
+                self.frame = self.frame * u64::from(self.frames) / u64::from(old);
+            }
+            Control::Zoom(step) => {
+                self.zoom = scale(self.zoom, ZOOM_FACTOR, step, MIN_ZOOM, MAX_ZOOM)
+            }
+            Control::Stereo(switch) => set(&mut self.stereo_on, switch),
+            Control::StereoMode(mode) => {
+                self.stereo_on = mode != StereoMode::Mono;
+                if self.stereo_on {
+                    self.stereo_mode = mode;
+                }
+            }
+            Control::Magnitude(step) => {
+                self.magnitude = scale(
+                    self.magnitude,
+                    MAGNITUDE_FACTOR,
+                    step,
+                    MIN_MAGNITUDE,
+                    MAX_MAGNITUDE,
+                )
+            }
+            Control::Balance(step) => {
+                let delta = match step {
+                    Step::Up => BALANCE_STEP,
+                    Step::Down => -BALANCE_STEP,
+                };
+                // Rounded to the step so that + then - returns exactly.
+                let steps = ((self.balance + delta) / BALANCE_STEP).round();
+                self.balance = (steps * BALANCE_STEP).clamp(0.0, MAX_BALANCE);
+            }
+            Control::SwapEyes => self.swap_eyes = !self.swap_eyes,
+        }
+    }
+
+    /// Advances the walk and the turntable by one animation step (one stereo pair shown);
+    /// `cycle_frames` is the clip's length in frames at the current `frames`.
+    pub fn advance(&mut self, cycle_frames: u64) {
+        if self.animation_on {
+            self.frame = (self.frame + 1) % cycle_frames.max(1);
+        }
+        if self.rotation_on {
+            self.rotation_degrees = (self.rotation_degrees + self.rotation_speed) % 360.0;
+        }
+    }
+
+    /// The stereo camera for these settings: `base` turned and zoomed, its separation kept
+    /// comfortable for `depth` on `screen` at every zoom (the seed disabled zoom in stereo; see
+    /// [`StereoCamera::zoomed`]); the magnitude then scales that comfortable separation, so
+    /// the user can still ask for more or less depth.
+    pub fn camera(
+        &self,
+        base: &StereoCamera,
+        depth: DepthRange,
+        aspect: f32,
+        screen: &Screen,
+    ) -> StereoCamera {
+        let adjusted = StereoCamera {
+            magnitude: 1.0,
+            balance: self.balance,
+            turn_deg: self.rotation_degrees,
+            ..*base
+        };
+        let magnitude = if self.effective_mode() == StereoMode::Mono {
+            0.0
+        } else {
+            self.magnitude
+        };
+        StereoCamera {
+            magnitude,
+            ..adjusted.zoomed(self.zoom, depth, aspect, screen)
+        }
+    }
+}
+
+fn set(flag: &mut bool, switch: Switch) {
+    *flag = match switch {
+        Switch::On => true,
+        Switch::Off => false,
+        Switch::Toggle => !*flag,
+    };
+}
+
+fn scale(value: f32, factor: f32, step: Step, min: f32, max: f32) -> f32 {
+    let scaled = match step {
+        Step::Up => value * factor,
+        Step::Down => value / factor,
+    };
+    scaled.clamp(min, max)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn controls() -> Controls {
+        Controls::new(StereoMode::FrameSequential)
+    }
+
+    #[test]
+    fn frames_change_in_steps_of_two_within_bounds() {
+        let mut c = controls();
+        c.apply(Control::Frames(Step::Up));
+        assert_eq!(c.frames, 22);
+        for _ in 0..20 {
+            c.apply(Control::Frames(Step::Down));
+        }
+        assert_eq!(c.frames, MIN_FRAMES);
+        assert_eq!(c.frames % 2, 0);
+    }
+
+    #[test]
+    fn changing_frames_keeps_the_place_in_the_walk() {
+        let mut c = controls();
+        for _ in 0..40 {
+            c.advance(160);
+        }
+        assert_eq!(c.frame, 40);
+        c.apply(Control::Frames(Step::Up));
+        assert_eq!(
+            c.frame, 44,
+            "a quarter of the cycle at 22 frames per interval"
+        );
+        for _ in 0..(8 * 22 - 44) {
+            c.advance(176);
+        }
+        assert_eq!(c.frame, 0, "the cycle wraps");
+    }
+
+    #[test]
+    fn animation_and_rotation_switch_and_change_speed() {
+        let mut c = controls();
+        c.apply(Control::Animation(Switch::Off));
+        c.apply(Control::Rotation(Switch::On));
+        c.apply(Control::RotationSpeed(Step::Up));
+        c.advance(160);
+        assert_eq!(c.frame, 0);
+        assert!((c.rotation_degrees - 1.5).abs() < 1e-6);
+        c.apply(Control::Rotation(Switch::Toggle));
+        c.advance(160);
+        assert!((c.rotation_degrees - 1.5).abs() < 1e-6);
+        for _ in 0..50 {
+            c.apply(Control::RotationSpeed(Step::Down));
+        }
+        assert_eq!(c.rotation_speed, MIN_ROTATION);
+    }
+
+    #[test]
+    fn stereo_switches_and_modes() {
+        let mut c = controls();
+        c.apply(Control::Stereo(Switch::Off));
+        assert_eq!(c.effective_mode(), StereoMode::Mono);
+        c.apply(Control::Stereo(Switch::On));
+        assert_eq!(c.effective_mode(), StereoMode::FrameSequential);
+        c.apply(Control::StereoMode(StereoMode::Anaglyph));
+        assert_eq!(c.effective_mode(), StereoMode::Anaglyph);
+        c.apply(Control::StereoMode(StereoMode::Mono));
+        assert!(!c.stereo_on);
+        c.apply(Control::Stereo(Switch::Toggle));
+        assert_eq!(
+            c.effective_mode(),
+            StereoMode::Anaglyph,
+            "the last stereo mode comes back"
+        );
+        c.apply(Control::SwapEyes);
+        assert!(c.swap_eyes);
+    }
+
+    const ASPECT: f32 = 16.0 / 9.0;
+
+    /// The seed's body, about 2.6 units tall, walking through z = ±0.6.
+    fn body_depth() -> DepthRange {
+        DepthRange {
+            nearest_z: 0.6,
+            farthest_z: -0.6,
+        }
+    }
+
+    #[test]
+    fn zooming_in_stereo_keeps_the_parallax_comfortable() {
+        let screen = Screen::default();
+        let base = StereoCamera::default();
+        let mut c = controls();
+        let mut distances = Vec::new();
+        for _ in 0..6 {
+            let camera = c.camera(&base, body_depth(), ASPECT, &screen);
+            let report = camera.check_parallax(body_depth(), ASPECT, &screen);
+            assert!(report.comfortable(), "zoom {}: {report:?}", c.zoom);
+            assert!(camera.separation() > 0.0, "still stereo at zoom {}", c.zoom);
+            distances.push(camera.plane_distance());
+            c.apply(Control::Zoom(Step::Up));
+        }
+        assert!(
+            distances.windows(2).all(|w| w[1] < w[0]),
+            "zoom in moves closer"
+        );
+        // The seed's plain dolly (same separation, closer camera) breaks the limit.
+        let far = controls().camera(&base, body_depth(), ASPECT, &screen);
+        let near = c.camera(&base, body_depth(), ASPECT, &screen);
+        let dolly = StereoCamera {
+            eye_separation: far.eye_separation,
+            ..near
+        };
+        assert!(!dolly
+            .check_parallax(body_depth(), ASPECT, &screen)
+            .comfortable());
+    }
+
+    #[test]
+    fn magnitude_balance_and_rotation_reach_the_camera() {
+        let screen = Screen::default();
+        let base = StereoCamera::default();
+        let mut c = controls();
+        let before = c.camera(&base, body_depth(), ASPECT, &screen);
+        c.apply(Control::Magnitude(Step::Down));
+        c.apply(Control::Balance(Step::Up));
+        c.apply(Control::Rotation(Switch::On));
+        c.advance(160);
+        let after = c.camera(&base, body_depth(), ASPECT, &screen);
+        assert!(after.separation() < before.separation());
+        assert!((after.balance - 1.1).abs() < 1e-6);
+        assert!((after.turn_deg - 1.0).abs() < 1e-6);
+        c.apply(Control::Balance(Step::Down));
+        assert_eq!(c.balance, DEFAULT_BALANCE, "+ then - returns exactly");
+        for _ in 0..30 {
+            c.apply(Control::Balance(Step::Down));
+        }
+        assert_eq!(c.balance, 0.0);
+        c.apply(Control::Stereo(Switch::Off));
+        let mono = c.camera(&base, body_depth(), ASPECT, &screen);
+        assert_eq!(mono.separation(), 0.0);
+    }
+}

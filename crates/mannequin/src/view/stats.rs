@@ -1,0 +1,226 @@
+//! `--stats FILE`: what the viewer did, written as JSON at exit.
+
+use std::path::Path;
+use std::time::Duration;
+
+use anyhow::Context as _;
+use render::present::EyeStats;
+use serde::Serialize;
+
+/// A script line that could not be run.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct ScriptError {
+    pub line: usize,
+    pub message: String,
+}
+
+/// CPU time of the render loop per present: the whole frame less the time blocked on the
+/// GPU and the display (fence, feedback, present call).
+#[derive(Clone, Debug, Default)]
+pub struct CpuTimes {
+    samples: Vec<Duration>,
+}
+
+impl CpuTimes {
+    pub fn record(&mut self, time: Duration) {
+        self.samples.push(time);
+    }
+
+    fn summary(&self) -> CpuSummary {
+        let mut sorted: Vec<f64> = self.samples.iter().map(|d| d.as_secs_f64() * 1e6).collect();
+        sorted.sort_by(f64::total_cmp);
+        let percentile = |p: f64| -> f64 {
+            if sorted.is_empty() {
+                return 0.0;
+            }
+            let index = ((sorted.len() - 1) as f64 * p).round() as usize;
+            sorted[index]
+        };
+        let mean = if sorted.is_empty() {
+            0.0
+        } else {
+            sorted.iter().sum::<f64>() / sorted.len() as f64
+        };
+        CpuSummary {
+            samples: sorted.len(),
+            mean_us: mean,
+            median_us: percentile(0.5),
+            p99_us: percentile(0.99),
+        }
+    }
+}
+
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct CpuSummary {
+    pub samples: usize,
+    pub mean_us: f64,
+    pub median_us: f64,
+    pub p99_us: f64,
+}
+
+/// Everything the stats file holds.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct Stats {
+    pub frames_presented: u64,
+    /// Eyes of the first 64 refreshes, `L`/`R`.
+    pub eye_sequence: String,
+    pub present_mode: String,
+    pub timing_source: String,
+    /// `observed` (presentation feedback) or `assumed` (presents counted).
+    pub eye_order: &'static str,
+    pub repeated_refreshes: u64,
+    pub late_feedback: u64,
+    pub refreshes: u64,
+    pub stereo_mode: String,
+    pub swap_eyes: bool,
+    pub width: u32,
+    pub height: u32,
+    pub swapchain_recreations: u64,
+    /// Whether the Khronos validation layer watched the run (`MANNEQUIN_VALIDATION=1`).
+    pub validation_enabled: bool,
+    pub validation_errors: u64,
+    pub script_errors: Vec<ScriptError>,
+    pub screenshots: Vec<String>,
+    pub elapsed_seconds: f64,
+    pub presents_per_second: f64,
+    /// CPU time per present of the render loop itself (commands, animation, menus, recording,
+    /// submit), without the time blocked on the GPU and the display.
+    pub cpu_per_present: CpuSummary,
+}
+
+/// The parts of the stats that are not in the eye book.
+pub struct RunFacts<'a> {
+    pub present_mode: &'a str,
+    pub stereo_mode: &'a str,
+    pub swap_eyes: bool,
+    pub extent: (u32, u32),
+    pub swapchain_recreations: u64,
+    pub validation_enabled: bool,
+    pub validation_errors: u64,
+    pub script_errors: &'a [ScriptError],
+    pub screenshots: &'a [String],
+    pub elapsed: Duration,
+    pub cpu: &'a CpuTimes,
+}
+
+impl Stats {
+    pub fn new(eyes: &EyeStats, facts: RunFacts<'_>) -> Stats {
+        let seconds = facts.elapsed.as_secs_f64();
+        Stats {
+            frames_presented: eyes.presents,
+            eye_sequence: eyes.eye_sequence.clone(),
+            present_mode: facts.present_mode.to_string(),
+            timing_source: eyes.timing_source.name().to_string(),
+            eye_order: if eyes.timing_source.is_observed() {
+                "observed"
+            } else {
+                "assumed"
+            },
+            repeated_refreshes: eyes.repeated_refreshes,
+            late_feedback: eyes.late_feedback,
+            refreshes: eyes.refreshes,
+            stereo_mode: facts.stereo_mode.to_string(),
+            swap_eyes: facts.swap_eyes,
+            width: facts.extent.0,
+            height: facts.extent.1,
+            swapchain_recreations: facts.swapchain_recreations,
+            validation_enabled: facts.validation_enabled,
+            validation_errors: facts.validation_errors,
+            script_errors: facts.script_errors.to_vec(),
+            screenshots: facts.screenshots.to_vec(),
+            elapsed_seconds: seconds,
+            presents_per_second: if seconds > 0.0 {
+                eyes.presents as f64 / seconds
+            } else {
+                0.0
+            },
+            cpu_per_present: facts.cpu.summary(),
+        }
+    }
+
+    /// Writes the JSON beside `path` first, then renames it into place.
+    pub fn write(&self, path: &Path) -> anyhow::Result<()> {
+        let json = serde_json::to_string_pretty(self).context("encoding the stats")?;
+        write_atomically(path, json.as_bytes())
+            .with_context(|| format!("writing the stats to {}", path.display()))
+    }
+}
+
+/// Writes a file through a temporary file in the same directory, so a failure never leaves a
+/// half-written file behind.
+pub fn write_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    let dir = path
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let name = path
+        .file_name()
+        .ok_or_else(|| std::io::Error::new(std::io::ErrorKind::InvalidInput, "not a file name"))?;
+    let temp = dir.join(format!(
+        ".{}.{}.tmp",
+        name.to_string_lossy(),
+        std::process::id()
+    ));
+    std::fs::write(&temp, bytes)
+        .and_then(|()| std::fs::rename(&temp, path))
+        .inspect_err(|_| {
+            let _ = std::fs::remove_file(&temp);
+        })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use render::present::TimingSource;
+
+    #[test]
+    fn stats_carry_the_eye_book_and_say_when_the_order_is_assumed() {
+        let eyes = EyeStats {
+            presents: 300,
+            refreshes: 300,
+            repeated_refreshes: 0,
+            late_feedback: 0,
+            eye_sequence: "LR".repeat(32),
+            timing_source: TimingSource::None,
+        };
+        let mut cpu = CpuTimes::default();
+        for micros in [100, 200, 300] {
+            cpu.record(Duration::from_micros(micros));
+        }
+        let stats = Stats::new(
+            &eyes,
+            RunFacts {
+                present_mode: "fifo",
+                stereo_mode: "frame-sequential",
+                swap_eyes: false,
+                extent: (640, 360),
+                swapchain_recreations: 1,
+                validation_enabled: true,
+                validation_errors: 0,
+                script_errors: &[],
+                screenshots: &[],
+                elapsed: Duration::from_secs(2),
+                cpu: &cpu,
+            },
+        );
+        let json: serde_json::Value =
+            serde_json::from_str(&serde_json::to_string(&stats).unwrap()).unwrap();
+        assert_eq!(json["frames_presented"], 300);
+        assert_eq!(json["timing_source"], "none");
+        assert_eq!(json["eye_order"], "assumed");
+        assert_eq!(json["presents_per_second"], 150.0);
+        assert_eq!(json["cpu_per_present"]["median_us"], 200.0);
+        assert_eq!(json["eye_sequence"].as_str().map(str::len), Some(64));
+    }
+
+    #[test]
+    fn atomic_write_replaces_the_file_whole() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("stats.json");
+        std::fs::write(&path, "old").unwrap();
+        write_atomically(&path, b"new").unwrap();
+        assert_eq!(std::fs::read_to_string(&path).unwrap(), "new");
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+        assert!(write_atomically(&dir.path().join("missing/x.json"), b"x").is_err());
+    }
+}

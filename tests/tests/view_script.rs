@@ -1,0 +1,230 @@
+//! `mannequin view` under Xvfb with lavapipe, driven by scripts: frame-sequential
+//! presentation, the seed's controls, screenshots, resize, and the stats.
+
+mod view_support;
+
+use serde_json::Value;
+use view_support::{body_rows, difference, read_png, view, view_ok};
+
+fn write_script(dir: &std::path::Path, lines: &str) -> String {
+    let path = dir.join("script.txt");
+    std::fs::write(&path, lines).expect("write the script");
+    path.to_string_lossy().into_owned()
+}
+
+/// The issue's scripted run: ≥240 frames frame-sequential, a size change, zoom in stereo,
+/// screenshots that change exactly where the script says, a bad line, and a resize.
+#[test]
+fn scripted_frame_sequential_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let script = write_script(
+        dir.path(),
+        "# frame-sequential, still body: only the script changes the picture
+stereo mode frame-sequential
+animation off
+wait 4
+screenshot left.png
+screenshot right.png
+wait 2
+screenshot left_again.png
+fly to the moon
+size torso_height 1.2
+wait 1
+screenshot taller.png
+wait 1
+zoom in
+zoom in
+wait 1
+screenshot zoomed.png
+swap-eyes
+wait 1
+screenshot swapped.png
+swap-eyes
+resize 640 360
+wait 6
+screenshot small.png
+wait 200
+",
+    );
+    let (stats, stderr) = view_ok(
+        &["--script", &script, "--exit-after-frames", "260"],
+        dir.path(),
+    );
+    assert_eq!(stats["frames_presented"], 260, "{stats}");
+    assert_eq!(stats["present_mode"], "fifo");
+    assert_eq!(stats["stereo_mode"], "frame-sequential");
+    // Lavapipe has no presentation feedback: the eye order is counted, and says so.
+    assert_eq!(stats["timing_source"], "none");
+    assert_eq!(stats["eye_order"], "assumed");
+    assert!(
+        stderr.contains("assumed from counting presents"),
+        "{stderr}"
+    );
+    assert_eq!(stats["eye_sequence"], "LR".repeat(32));
+    assert_eq!(stats["repeated_refreshes"], 0);
+    assert_eq!(stats["validation_enabled"], true);
+    assert_eq!(stats["validation_errors"], 0, "{stderr}");
+    // The bad line is reported with its number and the run went on.
+    let errors = stats["script_errors"].as_array().unwrap();
+    assert_eq!(errors.len(), 1, "{stats}");
+    assert_eq!(errors[0]["line"], 9);
+    assert!(
+        stderr.contains("script.txt:9: unknown command `fly to the moon`"),
+        "{stderr}"
+    );
+    // The resize reached the swapchain.
+    assert_eq!(
+        (stats["width"].clone(), stats["height"].clone()),
+        (Value::from(640), Value::from(360))
+    );
+    assert!(stats["swapchain_recreations"].as_u64().unwrap() >= 1);
+    assert_eq!(stats["screenshots"].as_array().unwrap().len(), 7);
+
+    let shot = |name: &str| read_png(&dir.path().join(name));
+    let (left, right, left_again) = (shot("left.png"), shot("right.png"), shot("left_again.png"));
+    assert_eq!((left.width, left.height), (1280, 720));
+    // Consecutive presents show the two eyes: they differ (parallax) but only a little.
+    let eyes = difference(&left, &right);
+    assert!(eyes > 0.002 && eyes < 0.2, "left vs right: {eyes}");
+    // Nothing changed in between: the same eye two presents later is the same picture.
+    assert!(
+        difference(&left, &left_again) < 0.0005,
+        "left vs left again"
+    );
+    // The size change shows; so does the zoom, in stereo, and the body grows on screen.
+    let taller = shot("taller.png");
+    assert!(
+        difference(&left_again, &taller) > 0.01,
+        "size change not visible"
+    );
+    let zoomed = shot("zoomed.png");
+    assert!(difference(&taller, &zoomed) > 0.05, "zoom not visible");
+    let (top, bottom) = body_rows(&taller);
+    let (zoomed_top, zoomed_bottom) = body_rows(&zoomed);
+    assert!(
+        zoomed_bottom - zoomed_top > bottom - top,
+        "zoom in: body rows {top}..{bottom} -> {zoomed_top}..{zoomed_bottom}"
+    );
+    // Swap eyes: the left slot (same parity as `zoomed`) shows the right camera now.
+    let swapped = shot("swapped.png");
+    let swap = difference(&zoomed, &swapped);
+    assert!(swap > 0.002, "swap-eyes changed nothing: {swap}");
+    let small = shot("small.png");
+    assert_eq!((small.width, small.height), (640, 360));
+}
+
+/// Each stereo mode presents, composes differently, and keeps validation quiet; the refresh
+/// log written by a listener thread has one line per refresh, eyes alternating.
+#[test]
+fn every_mode_presents_and_the_refresh_log_alternates() {
+    let dir = tempfile::tempdir().unwrap();
+    let script = write_script(
+        dir.path(),
+        "animation off
+wait 2
+stereo mode anaglyph
+wait 2
+screenshot anaglyph.png
+stereo mode sbs
+wait 2
+screenshot sbs.png
+stereo mode mono
+wait 2
+screenshot mono.png
+stereo on
+wait 2
+screenshot back.png
+",
+    );
+    let log = dir.path().join("refreshes.jsonl");
+    let (stats, stderr) = view_ok(
+        &[
+            "--script",
+            &script,
+            "--exit-after-frames",
+            "40",
+            "--width",
+            "640",
+            "--height",
+            "360",
+            "--refresh-log",
+            &log.to_string_lossy(),
+        ],
+        dir.path(),
+    );
+    assert_eq!(stats["validation_errors"], 0, "{stderr}");
+    // `stereo on` after mono returns to the last stereo mode.
+    assert_eq!(stats["stereo_mode"], "sbs");
+    let shot = |name: &str| read_png(&dir.path().join(name));
+    let (anaglyph, sbs, mono, back) = (
+        shot("anaglyph.png"),
+        shot("sbs.png"),
+        shot("mono.png"),
+        shot("back.png"),
+    );
+    for (a, b, what) in [
+        (&anaglyph, &sbs, "anaglyph vs sbs"),
+        (&sbs, &mono, "sbs vs mono"),
+        (&anaglyph, &mono, "anaglyph vs mono"),
+    ] {
+        assert!(difference(a, b) > 0.01, "{what}");
+    }
+    assert!(
+        difference(&sbs, &back) < 0.0005,
+        "stereo on brings sbs back"
+    );
+    // Side by side: the body appears twice, once in each half.
+    let half = |image: &view_support::Image, right: bool| {
+        let w = image.width as usize;
+        image
+            .pixels
+            .chunks_exact(4)
+            .enumerate()
+            .filter(|(i, p)| {
+                let x = i % w;
+                (x >= w / 2) == right
+                    && p[..3].iter().max().unwrap() - p[..3].iter().min().unwrap() > 60
+            })
+            .count()
+    };
+    assert!(half(&sbs, false) > 200 && half(&sbs, true) > 200);
+
+    let text = std::fs::read_to_string(&log).expect("the refresh log");
+    let lines: Vec<Value> = text
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(lines.len() as u64, stats["refreshes"].as_u64().unwrap());
+    assert_eq!(lines.len(), 40);
+    for (index, line) in lines.iter().enumerate() {
+        assert_eq!(line["refresh"], index as u64);
+        assert_eq!(line["eye"], if index % 2 == 0 { "L" } else { "R" });
+        assert_eq!(line["observed"], false);
+    }
+}
+
+#[test]
+fn bad_arguments_fail_cleanly_without_a_window() {
+    let dir = tempfile::tempdir().unwrap();
+    let missing = dir.path().join("missing.txt");
+    let output = view(&["--script", &missing.to_string_lossy()], dir.path());
+    let stderr = e2e::assert_clean_failure(&output);
+    assert!(stderr.contains("missing.txt"), "{stderr}");
+    let output = view(&["--stereo", "quad-buffer"], dir.path());
+    let stderr = e2e::assert_clean_failure(&output);
+    assert!(stderr.contains("quad-buffer"), "{stderr}");
+    let output = view(&["--frames", "7"], dir.path());
+    let stderr = e2e::assert_clean_failure(&output);
+    assert!(stderr.contains("even"), "{stderr}");
+}
+
+#[test]
+fn probe_reports_what_the_driver_offers() {
+    let dir = tempfile::tempdir().unwrap();
+    let output = view(&["--probe"], dir.path());
+    let stdout = e2e::stdout_of(&output);
+    assert!(output.status.success(), "{}", e2e::stderr_of(&output));
+    assert!(stdout.contains("VK_KHR_present_wait"), "{stdout}");
+    assert!(stdout.contains("VK_NV_display_stereo"), "{stdout}");
+    assert!(stdout.contains("timing source:"), "{stdout}");
+}
