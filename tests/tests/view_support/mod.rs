@@ -1,6 +1,9 @@
 //! Shared by the viewer tests: a display to open windows on, the viewer run as a child
 //! process (winit allows one event loop per process), and PNG comparisons.
 
+// Each test file compiles this module on its own and uses only part of it.
+#![allow(dead_code)]
+
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};
 use std::sync::OnceLock;
@@ -45,7 +48,9 @@ fn start_xvfb() -> String {
             if socket.exists() {
                 return format!(":{number}");
             }
-            let exited = server.lock().map(|mut c| matches!(c.try_wait(), Ok(Some(_))));
+            let exited = server
+                .lock()
+                .map(|mut c| matches!(c.try_wait(), Ok(Some(_))));
             if exited.unwrap_or(true) {
                 break;
             }
