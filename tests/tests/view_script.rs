@@ -228,3 +228,35 @@ fn probe_reports_what_the_driver_offers() {
     assert!(stdout.contains("VK_NV_display_stereo"), "{stdout}");
     assert!(stdout.contains("timing source:"), "{stdout}");
 }
+
+/// Fullscreen covers the chosen monitor (Xvfb has one, and no window manager: the viewer
+/// sizes the window itself); an unknown monitor is a clean error naming the ones there are.
+#[test]
+fn fullscreen_on_a_chosen_monitor() {
+    let dir = tempfile::tempdir().unwrap();
+    let (stats, stderr) = view_ok(
+        &[
+            "--fullscreen",
+            "--monitor",
+            "0",
+            "--width",
+            "320",
+            "--height",
+            "240",
+            "--exit-after-frames",
+            "10",
+        ],
+        dir.path(),
+    );
+    let (width, height) = (
+        stats["width"].as_u64().unwrap(),
+        stats["height"].as_u64().unwrap(),
+    );
+    assert!(width >= 640 && height >= 480, "{width}x{height}: {stderr}");
+    let output = view(&["--fullscreen", "--monitor", "7"], dir.path());
+    let stderr = e2e::assert_clean_failure(&output);
+    assert!(
+        stderr.contains("--monitor `7` matches none of: 0:"),
+        "{stderr}"
+    );
+}

@@ -215,15 +215,25 @@ impl App {
         let mut attributes = Window::default_attributes()
             .with_title("Mannequin")
             .with_inner_size(PhysicalSize::new(self.args.width, self.args.height));
-        if self.args.fullscreen {
+        let fullscreen_on = if self.args.fullscreen {
             let monitor = choose_monitor(&monitors, self.args.monitor.as_deref())?;
-            attributes = attributes.with_fullscreen(Some(Fullscreen::Borderless(monitor)));
-        }
+            if let Some(monitor) = &monitor {
+                attributes = attributes
+                    .with_position(monitor.position())
+                    .with_inner_size(monitor.size());
+            }
+            Some(monitor)
+        } else {
+            None
+        };
         let window = Arc::new(
             event_loop
                 .create_window(attributes)
                 .context("creating the viewer window")?,
         );
+        if let Some(monitor) = fullscreen_on {
+            go_fullscreen(&window, monitor);
+        }
         let gpu = WindowGpu::new(&window, self.args.present_mode)?;
         self.warn_about_refresh(&gpu);
         let context = egui::Context::default();
@@ -436,16 +446,13 @@ impl App {
                     Switch::Off => false,
                     Switch::Toggle => windowed.window.fullscreen().is_none(),
                 };
-                let monitors: Vec<MonitorHandle> = event_loop.available_monitors().collect();
-                let target = if on {
-                    Some(Fullscreen::Borderless(choose_monitor(
-                        &monitors,
-                        self.args.monitor.as_deref(),
-                    )?))
+                if on {
+                    let monitors: Vec<MonitorHandle> = event_loop.available_monitors().collect();
+                    let monitor = choose_monitor(&monitors, self.args.monitor.as_deref())?;
+                    go_fullscreen(&windowed.window, monitor);
                 } else {
-                    None
-                };
-                windowed.window.set_fullscreen(target);
+                    windowed.window.set_fullscreen(None);
+                }
             }
             Command::Quit => event_loop.exit(),
         }
@@ -547,6 +554,23 @@ fn draw_menus(
         textures: output.textures_delta,
         pixels_per_point: output.pixels_per_point,
     }
+}
+
+/// Borderless fullscreen on `monitor`. The window is also moved and sized to the monitor, so
+/// that it covers it even where no window manager acts on the fullscreen request (plain X).
+fn go_fullscreen(window: &Window, monitor: Option<MonitorHandle>) {
+    if let Some(monitor) = &monitor {
+        window.set_outer_position(monitor.position());
+        let _ = window.request_inner_size(monitor.size());
+        if let Some(hz) = monitor.refresh_rate_millihertz() {
+            tracing::info!(
+                monitor = monitor.name().unwrap_or_default(),
+                refresh_hz = f64::from(hz) / 1000.0,
+                "fullscreen"
+            );
+        }
+    }
+    window.set_fullscreen(Some(Fullscreen::Borderless(monitor)));
 }
 
 /// The monitor called `wanted` (an index from the start-up log, or part of a name), or the
