@@ -20,7 +20,8 @@ pub struct Config {
     /// Simulated vsync only: the simulated presenter misses every n-th refresh, so the previous
     /// image (and eye) stays on screen for it. `None`: it never misses.
     pub miss_every: Option<u64>,
-    /// The longest one write may take before it is abandoned (counted as a write timeout).
+    /// The longest one write may take before it is abandoned (counted as a write timeout);
+    /// see [`Config::write_budget`].
     pub write_timeout: Duration,
     /// How long before a toggle the timing thread stops sleeping and spins.
     pub spin_margin: Duration,
@@ -38,8 +39,19 @@ impl Config {
             vsync: VsyncSource::Presenter,
             miss_every: None,
             write_timeout: Duration::from_millis(4),
-            spin_margin: Duration::from_micros(1000),
+            spin_margin: Duration::from_micros(500),
             realtime: true,
+        }
+    }
+
+    /// The time one write may take: `write_timeout`, but never more than half a refresh of a
+    /// known rate, so a stuck port cannot hold the timing thread past the next refresh.
+    pub fn write_budget(&self) -> Duration {
+        match self.vsync {
+            VsyncSource::Simulated { hz } => {
+                self.write_timeout.min(Duration::from_secs_f64(0.5 / hz))
+            }
+            VsyncSource::Presenter => self.write_timeout,
         }
     }
 

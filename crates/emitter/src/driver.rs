@@ -20,6 +20,8 @@ use crate::{EmitterError, Eye, VsyncReport};
 
 /// Reports the presenter may be ahead of the timing thread before new ones are dropped.
 const REPORT_QUEUE: usize = 64;
+/// Pending actions beyond this mean a presenter reporting absurdly far ahead: drop the excess.
+const MAX_PENDING: usize = 4 * REPORT_QUEUE;
 /// How often a lost port is looked for again.
 const RETRY_EVERY: Duration = Duration::from_millis(500);
 /// The longest the timing thread waits without checking for stop and reconnects.
@@ -58,9 +60,11 @@ pub struct DriverReport {
     pub refreshes: u64,
     /// Refreshes whose eye went out on the wire.
     pub eyes_sent: u64,
-    /// Scheduled vs. actual time of every on-time action (eye changes, shutter closes).
+    /// Scheduled vs. actual time of every action (eye changes, shutter closes), except those
+    /// of late reports.
     pub timing: TimingStats,
-    /// Reports that arrived after their action was due; acted on at once, not in `timing`.
+    /// Presenter reports that arrived after their action was due; acted on at once, not in
+    /// `timing`.
     pub late_reports: u64,
     /// Reports whose time was off the fit (timed by the fit instead).
     pub outliers: u64,
@@ -71,7 +75,7 @@ pub struct DriverReport {
     pub reconnects: u64,
     /// Refreshes that passed while the port was gone.
     pub skipped_while_disconnected: u64,
-    /// Reports dropped because the queue was full.
+    /// Reports dropped because the queue (or the timing thread's schedule) was full.
     pub dropped_reports: u64,
     pub priority: Priority,
 }
@@ -109,7 +113,7 @@ impl Driver {
     /// Opens `config.port` (errors name the port and the fix) and starts the timing thread.
     pub fn start(config: Config) -> Result<Driver, EmitterError> {
         let connector =
-            SerialPortConnector::new(config.port.clone(), config.baud, config.write_timeout);
+            SerialPortConnector::new(config.port.clone(), config.baud, config.write_budget());
         Driver::start_with(config, Arc::new(connector))
     }
 
@@ -276,7 +280,7 @@ impl SimulatedVsync {
 
 struct Action {
     at: Instant,
-    /// Scheduled after its time had passed (a late report): not a measure of the thread.
+    /// From a presenter report that came after its time: not a measure of the thread.
     late: bool,
     kind: ActionKind,
 }
@@ -371,6 +375,10 @@ impl TimingThread {
     }
 
     fn accept(&mut self, report: VsyncReport) {
+        if self.queue.len() >= MAX_PENDING {
+            self.dropped.fetch_add(1, Ordering::Relaxed);
+            return;
+        }
         match self.model.update(report.refresh, report.at) {
             Update::Repeat => return,
             Update::Outlier => self.report.outliers += 1,
@@ -384,7 +392,9 @@ impl TimingThread {
         let vblank = self.model.vblank(report.refresh).unwrap_or(report.at);
         let period = self.model.period();
         let show_at = vblank + self.output.show_delay();
-        let late = show_at < Instant::now();
+        // A presenter's report that comes after its time is the presenter's lateness; the
+        // simulated clock's reports are the thread's own, so its delays stay in the figures.
+        let late = show_at < Instant::now() && matches!(self.source, Source::Presenter(_));
         if late {
             self.report.late_reports += 1;
         }

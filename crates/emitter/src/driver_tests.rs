@@ -446,3 +446,23 @@ fn a_pty_cannot_drive_modem_lines_and_says_so() {
         "{message}"
     );
 }
+
+#[test]
+fn a_port_nobody_reads_times_out_writes_without_holding_up_the_refreshes() {
+    let (_master, slave) = serialport::TTYPort::pair().unwrap();
+    let path = serialport::SerialPort::name(&slave).unwrap();
+    let mut config = Config::new(&path, Protocol::Framed);
+    config.vsync = VsyncSource::Simulated { hz: 1000.0 };
+    assert_eq!(config.write_budget(), Duration::from_micros(500));
+    let driver = Driver::start(config).unwrap();
+    // 11 bytes a refresh fill the pty's 16 KiB within about 1.5 s; nobody reads them.
+    std::thread::sleep(Duration::from_millis(2500));
+    let report = driver.stop().unwrap();
+    assert!(report.write_timeouts > 50, "{report}");
+    assert_eq!(report.disconnects, 0, "a full buffer is not a lost port");
+    // Were writes holding the thread up, most actions would be late by a refresh or more.
+    assert!(
+        report.timing.percentile(0.5) < Duration::from_micros(500),
+        "{report}"
+    );
+}

@@ -39,6 +39,16 @@ impl TimingStats {
         self.max
     }
 
+    /// The share (0 to 1) of actions whose error was below `limit`, to the µs.
+    pub fn share_within(&self, limit: Duration) -> f64 {
+        if self.count == 0 {
+            return 1.0;
+        }
+        let buckets = (limit.as_micros() as usize).min(BUCKETS_US);
+        let within: u64 = self.buckets[..buckets].iter().sum();
+        within as f64 / self.count as f64
+    }
+
     /// The error that `fraction` (0 to 1) of the actions stayed within, to the µs above.
     pub fn percentile(&self, fraction: f64) -> Duration {
         if self.count == 0 {
@@ -73,5 +83,6 @@ mod tests {
         assert_eq!(stats.percentile(0.99), Duration::from_micros(100));
         assert_eq!(stats.max(), Duration::from_millis(30));
         assert_eq!(stats.percentile(1.0), Duration::from_millis(30));
+        assert_eq!(stats.share_within(Duration::from_micros(50)), 50.0 / 101.0);
     }
 }
