@@ -8,7 +8,7 @@
 //!
 //! ```text
 //! cargo run --release -p emitter-receiver --bin emitter-bench -- [--seconds 12] [--hz 120]
-//!     [--load-threads N] [--miss-every 7] [--spin-us 1000] [--no-realtime] [--baseline]
+//!     [--load-threads N] [--miss-every 7] [--spin-us 500] [--no-realtime] [--baseline]
 //! ```
 
 use std::io::Read;
@@ -111,11 +111,13 @@ fn busy_thread(stop: &Arc<AtomicBool>) -> std::thread::JoinHandle<()> {
 
 fn print_timing(what: &str, stats: &TimingStats) {
     println!(
-        "{what} over {} toggles: p50 {} µs, p99 {} µs, max {} µs",
+        "{what} over {} toggles: p50 {} µs, p99 {} µs, max {} µs; within 50 µs {:.2} %, within 250 µs {:.2} %",
         stats.count(),
         stats.percentile(0.5).as_micros(),
         stats.percentile(0.99).as_micros(),
-        stats.max().as_micros()
+        stats.max().as_micros(),
+        100.0 * stats.share_within(Duration::from_micros(50)),
+        100.0 * stats.share_within(Duration::from_micros(250))
     );
 }
 
