@@ -260,3 +260,60 @@ fn fullscreen_on_a_chosen_monitor() {
         "{stderr}"
     );
 }
+
+/// The File and Human menus' file commands: a profile saved with a new name and size loads
+/// back; the seed's tables load as data (the 16-column one is refused with its line); a
+/// missing file is a script error, not the end of the run.
+#[test]
+fn file_commands_load_save_and_report_bad_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let walk = e2e::legacy_fixture("walk.txt");
+    let bad_walk = e2e::legacy_fixture("walk-small-amplitude-as-printed.txt");
+    let script = write_script(
+        dir.path(),
+        &format!(
+            "name Ann Lee
+size up_leg_height 0.6
+body save ann.toml
+size restore
+body load ann.toml
+data load {}
+data load {}
+clip load missing-clip.toml
+wait 3
+body save ann-again.toml
+",
+            walk.display(),
+            bad_walk.display()
+        ),
+    );
+    let (stats, stderr) = view_ok(
+        &[
+            "--script",
+            &script,
+            "--exit-after-frames",
+            "8",
+            "--width",
+            "320",
+            "--height",
+            "240",
+        ],
+        dir.path(),
+    );
+    let saved = std::fs::read_to_string(dir.path().join("ann.toml")).expect("ann.toml");
+    assert!(saved.contains("name = \"Ann Lee\""), "{saved}");
+    assert!(saved.contains("up_leg_height = 0.6"), "{saved}");
+    // Loaded back after `size restore`: the second save has the loaded size.
+    let again = std::fs::read_to_string(dir.path().join("ann-again.toml")).unwrap();
+    assert!(again.contains("up_leg_height = 0.6"), "{again}");
+    let errors = stats["script_errors"].as_array().unwrap();
+    let lines: Vec<u64> = errors.iter().map(|e| e["line"].as_u64().unwrap()).collect();
+    assert_eq!(lines, vec![7, 8], "{errors:?}\n{stderr}");
+    assert!(
+        errors[1]["message"]
+            .as_str()
+            .unwrap()
+            .contains("missing-clip.toml"),
+        "{errors:?}"
+    );
+}

@@ -26,7 +26,7 @@ use super::gpu::{FrameRequest, UiFrame, WindowGpu};
 use super::menu::{shortcut, Menus, Person, Shortcut};
 use super::publish::Publisher;
 use super::script::Script;
-use super::stats::{write_atomically, CpuTimes, RunFacts, ScriptError, Stats};
+use super::stats::{write_atomically, CpuTimes, FramePhases, RunFacts, ScriptError, Stats};
 use super::ViewArgs;
 use crate::motion::Motion;
 use crate::scene::{body_scene, default_camera};
@@ -289,6 +289,7 @@ impl App {
             self.scene = body_scene(&self.posed, self.motion.body.standing_height());
         }
         let camera = self.camera(mode, extent);
+        let scene_done = Instant::now();
         let Some(windowed) = self.windowed.as_mut() else {
             return Ok(());
         };
@@ -299,6 +300,7 @@ impl App {
             &self.motion.profile,
             &mut self.pending,
         );
+        let menus_done = Instant::now();
         let outcome = windowed.gpu.frame(FrameRequest {
             scene: &self.scene,
             camera,
@@ -316,8 +318,11 @@ impl App {
             self.note_screenshot(written);
         }
         if outcome.presented.is_some() {
-            self.cpu
-                .record(frame_started.elapsed().saturating_sub(outcome.waited));
+            self.cpu.record(FramePhases {
+                scene: scene_done - frame_started,
+                menus: menus_done - scene_done,
+                recording: menus_done.elapsed().saturating_sub(outcome.waited),
+            });
             if let Some(script) = &mut self.script {
                 script.frame_presented();
             }

@@ -14,16 +14,37 @@ pub struct ScriptError {
     pub message: String,
 }
 
+/// Where one present's CPU time went.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct FramePhases {
+    /// Script lines and queued commands, animation step, pose, scene.
+    pub scene: Duration,
+    /// egui: the menus' layout and tessellation.
+    pub menus: Duration,
+    /// Texture uploads, recording the eyes, composition and menus, submit.
+    pub recording: Duration,
+}
+
+impl FramePhases {
+    fn total(&self) -> Duration {
+        self.scene + self.menus + self.recording
+    }
+}
+
 /// CPU time of the render loop per present: the whole frame less the time blocked on the
 /// GPU and the display (fence, feedback, present call).
 #[derive(Clone, Debug, Default)]
 pub struct CpuTimes {
     samples: Vec<Duration>,
+    sums: FramePhases,
 }
 
 impl CpuTimes {
-    pub fn record(&mut self, time: Duration) {
-        self.samples.push(time);
+    pub fn record(&mut self, phases: FramePhases) {
+        self.samples.push(phases.total());
+        self.sums.scene += phases.scene;
+        self.sums.menus += phases.menus;
+        self.sums.recording += phases.recording;
     }
 
     fn summary(&self) -> CpuSummary {
@@ -41,11 +62,21 @@ impl CpuTimes {
         } else {
             sorted.iter().sum::<f64>() / sorted.len() as f64
         };
+        let mean_of = |sum: Duration| {
+            if sorted.is_empty() {
+                0.0
+            } else {
+                sum.as_secs_f64() * 1e6 / sorted.len() as f64
+            }
+        };
         CpuSummary {
             samples: sorted.len(),
             mean_us: mean,
             median_us: percentile(0.5),
             p99_us: percentile(0.99),
+            mean_scene_us: mean_of(self.sums.scene),
+            mean_menus_us: mean_of(self.sums.menus),
+            mean_recording_us: mean_of(self.sums.recording),
         }
     }
 }
@@ -56,6 +87,10 @@ pub struct CpuSummary {
     pub mean_us: f64,
     pub median_us: f64,
     pub p99_us: f64,
+    /// The mean's parts: see [`FramePhases`].
+    pub mean_scene_us: f64,
+    pub mean_menus_us: f64,
+    pub mean_recording_us: f64,
 }
 
 /// Everything the stats file holds.
@@ -185,7 +220,11 @@ mod tests {
         };
         let mut cpu = CpuTimes::default();
         for micros in [100, 200, 300] {
-            cpu.record(Duration::from_micros(micros));
+            cpu.record(FramePhases {
+                scene: Duration::from_micros(10),
+                menus: Duration::from_micros(micros - 40),
+                recording: Duration::from_micros(30),
+            });
         }
         let stats = Stats::new(
             &eyes,
@@ -210,6 +249,8 @@ mod tests {
         assert_eq!(json["eye_order"], "assumed");
         assert_eq!(json["presents_per_second"], 150.0);
         assert_eq!(json["cpu_per_present"]["median_us"], 200.0);
+        assert_eq!(json["cpu_per_present"]["mean_scene_us"], 10.0);
+        assert_eq!(json["cpu_per_present"]["mean_menus_us"], 160.0);
         assert_eq!(json["eye_sequence"].as_str().map(str::len), Some(64));
     }
 
