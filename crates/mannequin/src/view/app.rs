@@ -64,6 +64,10 @@ struct App {
     pending: Vec<Command>,
     screenshot_request: Option<PathBuf>,
     menus: Menus,
+    /// The menus as last drawn, reused until input, a command or egui asks for a new layout.
+    ui: Option<UiFrame>,
+    ui_dirty: bool,
+    ui_repaint_at: Option<Instant>,
     modifiers: ModifiersState,
     posed: PosedBody,
     scene: Scene,
@@ -123,6 +127,9 @@ impl App {
             pending: Vec::new(),
             screenshot_request: None,
             menus: Menus::default(),
+            ui: None,
+            ui_dirty: true,
+            ui_repaint_at: None,
             modifiers: ModifiersState::empty(),
             posed: PosedBody::default(),
             scene: Scene::default(),
@@ -293,13 +300,19 @@ impl App {
         let Some(windowed) = self.windowed.as_mut() else {
             return Ok(());
         };
-        let ui = draw_menus(
-            windowed,
-            &mut self.menus,
-            &self.controls,
-            &self.motion.profile,
-            &mut self.pending,
-        );
+        let repaint_due = self.ui_repaint_at.is_some_and(|at| at <= scene_done);
+        if self.ui_dirty || repaint_due || self.ui.is_none() {
+            let (ui, repaint_after) = draw_menus(
+                windowed,
+                &mut self.menus,
+                &self.controls,
+                &self.motion.profile,
+                &mut self.pending,
+            );
+            self.ui = Some(ui);
+            self.ui_dirty = repaint_after.is_some_and(|delay| delay.is_zero());
+            self.ui_repaint_at = repaint_after.and_then(|delay| scene_done.checked_add(delay));
+        }
         let menus_done = Instant::now();
         let outcome = windowed.gpu.frame(FrameRequest {
             scene: &self.scene,
@@ -307,7 +320,7 @@ impl App {
             mode,
             swap_eyes: self.controls.swap_eyes,
             new_pair,
-            ui: Some(ui),
+            ui: self.ui.as_mut(),
             screenshot: self.screenshot_request.take(),
         })?;
         let presented = windowed.gpu.eye_stats().presents;
@@ -354,6 +367,8 @@ impl App {
 
     fn run_due_commands(&mut self, event_loop: &ActiveEventLoop) {
         let due = self.script.as_mut().map(Script::due).unwrap_or_default();
+        // The menus show the settings (check marks, the status line): draw them again.
+        self.ui_dirty |= !due.is_empty() || !self.pending.is_empty();
         let last_lines = !due.is_empty() && self.script.as_ref().is_some_and(Script::finished);
         for line in due {
             match line.command {
@@ -503,10 +518,9 @@ impl ApplicationHandler for App {
         let Some(windowed) = self.windowed.as_mut() else {
             return;
         };
-        let consumed = windowed
-            .egui
-            .on_window_event(&windowed.window, &event)
-            .consumed;
+        let response = windowed.egui.on_window_event(&windowed.window, &event);
+        let consumed = response.consumed;
+        self.ui_dirty |= response.repaint;
         match event {
             WindowEvent::CloseRequested => event_loop.exit(),
             WindowEvent::Resized(size) => windowed.gpu.resize(size.width, size.height),
@@ -534,14 +548,15 @@ impl ApplicationHandler for App {
     }
 }
 
-/// Runs egui for this frame: the menus' commands go to `pending`.
+/// Runs egui for this frame: the menus' commands go to `pending`. Also returns when egui wants
+/// to be run again without new input (`None`: not until there is some).
 fn draw_menus(
     windowed: &mut Windowed,
     menus: &mut Menus,
     controls: &Controls,
     profile: &Profile,
     pending: &mut Vec<Command>,
-) -> UiFrame {
+) -> (UiFrame, Option<std::time::Duration>) {
     let input = windowed.egui.take_egui_input(&windowed.window);
     let person = Person {
         name: &profile.name,
@@ -554,11 +569,18 @@ fn draw_menus(
     windowed
         .egui
         .handle_platform_output(&windowed.window, output.platform_output);
-    UiFrame {
+    // egui says "repaint after" with a huge delay when it needs nothing.
+    let repaint_after = output
+        .viewport_output
+        .get(&egui::ViewportId::ROOT)
+        .map(|viewport| viewport.repaint_delay)
+        .filter(|delay| *delay < std::time::Duration::from_secs(3600));
+    let frame = UiFrame {
         primitives: context.tessellate(output.shapes, output.pixels_per_point),
         textures: output.textures_delta,
         pixels_per_point: output.pixels_per_point,
-    }
+    };
+    (frame, repaint_after)
 }
 
 /// Borderless fullscreen on `monitor`. The window is also moved and sized to the monitor, so

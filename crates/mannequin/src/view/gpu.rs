@@ -35,7 +35,8 @@ pub struct FrameRequest<'a> {
     pub swap_eyes: bool,
     /// Draw the eye images again (a new stereo pair); otherwise reuse the last pair.
     pub new_pair: bool,
-    pub ui: Option<UiFrame>,
+    /// The menus: their new textures are uploaded (and cleared), the shapes drawn.
+    pub ui: Option<&'a mut UiFrame>,
     pub screenshot: Option<PathBuf>,
 }
 
@@ -278,7 +279,7 @@ impl WindowGpu {
             self.egui.free_texture(id)?;
         }
         let mut request = request;
-        if let Some(ui) = &mut request.ui {
+        if let Some(ui) = request.ui.as_deref_mut() {
             self.apply_textures(&mut ui.textures)?;
         }
         let image = match self.swapchain.acquire(self.sync.image_acquired)? {
@@ -292,7 +293,7 @@ impl WindowGpu {
         self.note_recreation();
         let eye = self.book.next_eye();
         self.draw(cmd, &image, eye, request.scene, &request, request.new_pair)?;
-        if let Some(ui) = &request.ui {
+        if let Some(ui) = request.ui.as_deref() {
             self.draw_ui(cmd, &image, ui)?;
         }
         transition(
