@@ -2,10 +2,14 @@
 
 use std::time::Duration;
 
-/// Errors beyond this many µs all land in the last bucket (their maximum is still exact).
-const BUCKETS_US: usize = 20_000;
+/// 1 µs buckets up to here…
+const FINE_US: u64 = 10_000;
+/// …then 100 µs buckets up to here; beyond, one last bucket (the maximum stays exact).
+const COARSE_STEP_US: u64 = 100;
+const COARSE_END_US: u64 = 1_000_000;
+const BUCKETS: usize = (FINE_US + (COARSE_END_US - FINE_US) / COARSE_STEP_US + 1) as usize;
 
-/// A histogram of scheduling errors in 1 µs buckets.
+/// A histogram of scheduling errors: 1 µs resolution to 10 ms, 100 µs to 1 s.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct TimingStats {
     buckets: Vec<u64>,
@@ -16,17 +20,36 @@ pub struct TimingStats {
 impl Default for TimingStats {
     fn default() -> Self {
         TimingStats {
-            buckets: vec![0; BUCKETS_US + 1],
+            buckets: vec![0; BUCKETS],
             count: 0,
             max: Duration::ZERO,
         }
     }
 }
 
+fn bucket_of(error: Duration) -> usize {
+    let micros = error.as_micros().min(u128::from(COARSE_END_US)) as u64;
+    let index = if micros < FINE_US {
+        micros
+    } else {
+        FINE_US + (micros - FINE_US) / COARSE_STEP_US
+    };
+    (index as usize).min(BUCKETS - 1)
+}
+
+/// The smallest error that no longer falls in bucket `index`.
+fn bucket_end(index: usize) -> Duration {
+    let index = index as u64;
+    Duration::from_micros(if index < FINE_US {
+        index + 1
+    } else {
+        FINE_US + (index - FINE_US + 1) * COARSE_STEP_US
+    })
+}
+
 impl TimingStats {
     pub fn record(&mut self, error: Duration) {
-        let bucket = (error.as_micros() as usize).min(BUCKETS_US);
-        self.buckets[bucket] += 1;
+        self.buckets[bucket_of(error)] += 1;
         self.count += 1;
         self.max = self.max.max(error);
     }
@@ -39,28 +62,26 @@ impl TimingStats {
         self.max
     }
 
-    /// The share (0 to 1) of actions whose error was below `limit`, to the µs.
+    /// The share (0 to 1) of actions whose error was below `limit` (to the bucket).
     pub fn share_within(&self, limit: Duration) -> f64 {
         if self.count == 0 {
             return 1.0;
         }
-        let buckets = (limit.as_micros() as usize).min(BUCKETS_US);
-        let within: u64 = self.buckets[..buckets].iter().sum();
+        let within: u64 = self.buckets[..bucket_of(limit)].iter().sum();
         within as f64 / self.count as f64
     }
 
-    /// The error that `fraction` (0 to 1) of the actions stayed within, to the µs above.
+    /// The error that `fraction` (0 to 1) of the actions stayed within, to the bucket above.
     pub fn percentile(&self, fraction: f64) -> Duration {
         if self.count == 0 {
             return Duration::ZERO;
         }
         let wanted = ((fraction.clamp(0.0, 1.0) * self.count as f64).ceil() as u64).max(1);
         let mut seen = 0;
-        for (micros, &count) in self.buckets.iter().enumerate() {
+        for (index, &count) in self.buckets.iter().enumerate() {
             seen += count;
-            if seen >= wanted && micros < BUCKETS_US {
-                let upper = Duration::from_micros(micros as u64 + 1);
-                return upper.min(self.max);
+            if seen >= wanted && index < BUCKETS - 1 {
+                return bucket_end(index).min(self.max);
             }
         }
         self.max
@@ -84,5 +105,18 @@ mod tests {
         assert_eq!(stats.max(), Duration::from_millis(30));
         assert_eq!(stats.percentile(1.0), Duration::from_millis(30));
         assert_eq!(stats.share_within(Duration::from_micros(50)), 50.0 / 101.0);
+    }
+
+    #[test]
+    fn long_errors_keep_100_us_resolution() {
+        let mut stats = TimingStats::default();
+        for millis in [12, 40, 41, 300] {
+            stats.record(Duration::from_millis(millis) + Duration::from_micros(30));
+        }
+        stats.record(Duration::from_secs(5));
+        assert_eq!(stats.percentile(0.5), Duration::from_micros(41_100));
+        assert_eq!(stats.percentile(0.8), Duration::from_micros(300_100));
+        assert_eq!(stats.percentile(1.0), Duration::from_secs(5));
+        assert_eq!(stats.share_within(Duration::from_millis(41)), 0.4);
     }
 }

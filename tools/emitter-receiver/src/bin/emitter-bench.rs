@@ -4,7 +4,8 @@
 //! real write, and the reference decoder on the other end checks the eye of every refresh.
 //!
 //! `--baseline` runs the same sleep-then-spin wait on a bare real-time thread instead of the
-//! driver: the floor this machine sets.
+//! driver, then spins and records every stretch the thread did not run at all: the floor this
+//! machine sets.
 //!
 //! ```text
 //! cargo run --release -p emitter-receiver --bin emitter-bench -- [--seconds 12] [--hz 120]
@@ -193,7 +194,7 @@ fn baseline(args: &Args, config: &Config) {
     let realtime = config.realtime;
     let period = Duration::from_secs_f64(1.0 / args.hz);
     let seconds = args.seconds;
-    let measured = std::thread::spawn(move || {
+    let measured = std::thread::spawn(move || -> (TimingStats, (Duration, Vec<Duration>)) {
         if realtime {
             let param = libc::sched_param { sched_priority: 40 };
             // SAFETY: pid 0 is this thread; `param` outlives the call.
@@ -225,11 +226,41 @@ fn baseline(args: &Args, config: &Config) {
                 target += period;
             }
         }
-        stats
+        let wake_ups = stats;
+        (wake_ups, cpu_losses(seconds))
     });
-    if let Ok(stats) = measured.join() {
-        print_timing("wake-up error", &stats);
+    if let Ok((wake_ups, (spun, gaps))) = measured.join() {
+        print_timing("wake-up error", &wake_ups);
+        let lost: Duration = gaps.iter().sum();
+        println!(
+            "CPU taken from a spinning thread: {} gaps over 250 µs in {:.1} s, {} ms in all, largest {} ms",
+            gaps.len(),
+            spun.as_secs_f64(),
+            lost.as_millis(),
+            gaps.iter().max().map_or(0, |gap| gap.as_millis())
+        );
     }
+}
+
+/// Spins (in 0.8 s stretches, below the kernel's real-time throttling) and collects every
+/// gap between two clock readings over 250 µs: time the thread did not run at all.
+fn cpu_losses(seconds: f64) -> (Duration, Vec<Duration>) {
+    let mut gaps = Vec::new();
+    let mut spun = Duration::ZERO;
+    while spun.as_secs_f64() < seconds {
+        let start = Instant::now();
+        let mut last = start;
+        while last - start < Duration::from_millis(800) {
+            let now = Instant::now();
+            if now - last > Duration::from_micros(250) {
+                gaps.push(now - last);
+            }
+            last = now;
+        }
+        spun += last - start;
+        std::thread::sleep(Duration::from_millis(200));
+    }
+    (spun, gaps)
 }
 
 fn cpu_model() -> String {
