@@ -169,40 +169,51 @@ impl EyeBook {
     }
 
     /// Feedback: present `present_id` was on screen from `at`. Refreshes in between that showed
-    /// the previous image again are reported as repeats.
+    /// the previous image again are reported as repeats. Presents reach the screen in order
+    /// (FIFO), so earlier presents whose own feedback was missed are reported first, one refresh
+    /// each, at estimated times.
     pub fn displayed(&mut self, present_id: u64, at: Instant, out: &mut Vec<RefreshReport>) {
-        // Presents older than this one that never showed (replaced, or feedback lost) are dropped.
-        while self.pending.front().is_some_and(|&(id, _)| id < present_id) {
-            self.pending.pop_front();
-        }
-        let Some(&(id, eye)) = self.pending.front() else {
-            return;
-        };
-        if id != present_id {
+        if !self.pending.iter().any(|&(id, _)| id == present_id) {
             return;
         }
-        self.pending.pop_front();
-        let refresh = match (self.on_screen, self.period) {
+        let before = self.on_screen;
+        let timed_refresh = match (before, self.period) {
             (Some(previous), Some(period)) => {
                 previous.refresh + refreshes_between(previous.at, at, period).max(1)
             }
             (Some(previous), None) => previous.refresh + 1,
             (None, _) => self.next_refresh,
         };
-        if let Some(previous) = self.on_screen {
-            while self.next_refresh < refresh {
-                let repeat_at = self.estimated_start(previous, self.next_refresh);
-                self.repeated_refreshes += 1;
-                self.emit(previous.eye, repeat_at, true, true, out);
+        let mut inferred = false;
+        while let Some((id, eye)) = self.pending.pop_front() {
+            if id != present_id {
+                inferred = true;
+                let refresh = self.next_refresh;
+                let estimated = before.map_or(at, |p| self.estimated_start(p, refresh));
+                self.emit(eye, estimated, false, true, out);
+                self.on_screen = Some(OnScreen {
+                    eye,
+                    refresh,
+                    at: estimated,
+                });
+                continue;
             }
+            if let Some(previous) = self.on_screen {
+                while self.next_refresh < timed_refresh {
+                    let repeat_at = self.estimated_start(previous, self.next_refresh);
+                    self.repeated_refreshes += 1;
+                    self.emit(previous.eye, repeat_at, true, true, out);
+                }
+            }
+            if timed_refresh < self.next_refresh && !inferred {
+                // Already declared a repeat by `tick`: the feedback came too late to be used.
+                self.late_feedback += 1;
+            }
+            let refresh = self.next_refresh;
+            self.emit(eye, at, false, true, out);
+            self.on_screen = Some(OnScreen { eye, refresh, at });
+            return;
         }
-        if refresh < self.next_refresh {
-            // Already declared a repeat by `tick`: the feedback came too late to be used.
-            self.late_feedback += 1;
-        }
-        let refresh = self.next_refresh;
-        self.emit(eye, at, false, true, out);
-        self.on_screen = Some(OnScreen { eye, refresh, at });
     }
 
     /// Declares a repeated refresh once a vertical blank plus three quarters of a period has
@@ -325,6 +336,35 @@ mod tests {
         );
         assert_eq!(book.stats().repeated_refreshes, 1);
         assert_eq!(book.stats().eye_sequence, "LLR");
+    }
+
+    #[test]
+    fn presents_whose_feedback_was_missed_are_reported_in_order() {
+        let origin = Instant::now();
+        let mut book = EyeBook::new(
+            TimingSource::PresentWait,
+            Some(Duration::from_micros(PERIOD_US)),
+        );
+        let mut out = Vec::new();
+        let ids: Vec<u64> = (0..4).map(|_| book.presented(origin, &mut out)).collect();
+        book.displayed(ids[0], origin, &mut out);
+        // The wait for the second timed out; the third's returned: both are on screen by now.
+        book.displayed(ids[2], us(origin, 2 * PERIOD_US), &mut out);
+        let seen: Vec<(u64, Eye, bool)> =
+            out.iter().map(|r| (r.refresh, r.eye, r.repeated)).collect();
+        assert_eq!(
+            seen,
+            vec![
+                (0, Eye::Left, false),
+                (1, Eye::Right, false),
+                (2, Eye::Left, false)
+            ]
+        );
+        assert_eq!(book.stats().repeated_refreshes, 0);
+        // An id never presented, or already reported, changes nothing.
+        book.displayed(ids[1], us(origin, 3 * PERIOD_US), &mut out);
+        book.displayed(99, us(origin, 3 * PERIOD_US), &mut out);
+        assert_eq!(out.len(), 3);
     }
 
     #[test]
