@@ -147,7 +147,7 @@ impl Driver {
             source,
             stop: Arc::clone(&stop),
             spin_margin: config.spin_margin,
-            shown_refresh: None,
+            shown: None,
             dropped: Arc::clone(&dropped),
             report: DriverReport {
                 refreshes: 0,
@@ -280,6 +280,8 @@ impl SimulatedVsync {
 
 struct Action {
     at: Instant,
+    /// Which accepted report it belongs to, counting from 0 (refresh numbers may restart).
+    sequence: u64,
     /// From a presenter report that came after its time: not a measure of the thread.
     late: bool,
     kind: ActionKind,
@@ -287,7 +289,7 @@ struct Action {
 
 enum ActionKind {
     Show(Show),
-    Close { refresh: u64 },
+    Close,
 }
 
 struct Reconnect {
@@ -307,7 +309,8 @@ struct TimingThread {
     source: Source,
     stop: Arc<AtomicBool>,
     spin_margin: Duration,
-    shown_refresh: Option<u64>,
+    /// The sequence number of the last report shown.
+    shown: Option<u64>,
     dropped: Arc<AtomicU64>,
     report: DriverReport,
 }
@@ -388,6 +391,7 @@ impl TimingThread {
             }
             Update::Accepted => {}
         }
+        let sequence = self.report.refreshes;
         self.report.refreshes += 1;
         let vblank = self.model.vblank(report.refresh).unwrap_or(report.at);
         let period = self.model.period();
@@ -407,16 +411,16 @@ impl TimingThread {
         };
         self.schedule(Action {
             at: show_at,
+            sequence,
             late,
             kind: ActionKind::Show(show),
         });
         if let Some(window) = self.output.open_window(period) {
             self.schedule(Action {
                 at: show_at + window,
+                sequence,
                 late,
-                kind: ActionKind::Close {
-                    refresh: report.refresh,
-                },
+                kind: ActionKind::Close,
             });
         }
     }
@@ -430,13 +434,10 @@ impl TimingThread {
         let error = Instant::now().saturating_duration_since(action.at);
         let result = match action.kind {
             ActionKind::Show(show) => {
-                if self
-                    .shown_refresh
-                    .is_some_and(|shown| shown >= show.refresh)
-                {
+                if self.shown.is_some_and(|shown| shown >= action.sequence) {
                     return;
                 }
-                self.shown_refresh = Some(show.refresh);
+                self.shown = Some(action.sequence);
                 let Some(link) = self.link.as_mut() else {
                     self.report.skipped_while_disconnected += 1;
                     return;
@@ -447,9 +448,9 @@ impl TimingThread {
                 }
                 result
             }
-            ActionKind::Close { refresh } => {
+            ActionKind::Close => {
                 // A later eye has already taken over.
-                if self.shown_refresh != Some(refresh) {
+                if self.shown != Some(action.sequence) {
                     return;
                 }
                 let Some(link) = self.link.as_mut() else {

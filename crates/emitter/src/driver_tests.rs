@@ -465,3 +465,30 @@ fn a_port_nobody_reads_times_out_writes_without_holding_up_the_refreshes() {
         "{report}"
     );
 }
+
+#[test]
+fn a_presenter_that_counts_again_from_zero_is_followed() {
+    let recording = Recording::new();
+    let config = Config::new("/dev/recorded", Protocol::Bytes(BytesProtocol::default()));
+    let driver = start(config, &recording);
+    let first = Instant::now() + Duration::from_millis(20);
+    // Six refreshes, then the counter restarts (a new swapchain) with the right eye first.
+    for index in 0..12u32 {
+        let refresh = u64::from(index % 6);
+        let eye = if (index % 6) % 2 == 0 { Left } else { Right };
+        driver.reporter().report(VsyncReport {
+            at: first + PERIOD * index,
+            eye: if index >= 6 { eye.other() } else { eye },
+            refresh,
+        });
+    }
+    std::thread::sleep(Duration::from_millis(20) + PERIOD * 12);
+    wait_until_quiet(&recording);
+    let report = driver.stop().unwrap();
+    let sent: Vec<u8> = writes(&recording.events())
+        .into_iter()
+        .flat_map(|(_, b)| b)
+        .collect();
+    assert_eq!(String::from_utf8_lossy(&sent), "LRLRLRRLRLRL");
+    assert_eq!(report.model_resets, 1);
+}
