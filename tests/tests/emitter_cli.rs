@@ -75,6 +75,9 @@ fn bad_ports_are_named_with_the_fix() {
         "{message}"
     );
 
+    let message = run(&["--port", &pty.path, "--protocol", "vesa", "--seconds", "1"]);
+    assert!(message.contains("vesa protocol"), "{message}");
+
     // Someone else holds the port.
     let _holder = serialport::new(pty.path.as_str(), 9600).open().unwrap();
     let message = run(&["--port", &pty.path, "--protocol", "bytes", "--seconds", "1"]);
