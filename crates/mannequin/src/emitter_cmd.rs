@@ -202,6 +202,7 @@ fn drive(args: RunArgs) -> Result<()> {
     config.timing.open_time = args.open_us.map(|us| Duration::from_micros(us.into()));
     config.timing.dark_gap = Duration::from_micros(args.dark_gap_us.into());
     config.timing.swap_eyes = args.swap_eyes;
+    let protocol_name = config.protocol.name();
     let driver = Driver::start(config)?;
     let how_long = match args.seconds {
         Some(seconds) => format!("for {seconds} s"),
@@ -210,7 +211,7 @@ fn drive(args: RunArgs) -> Result<()> {
     tracing::info!(
         "driving {} with the {} protocol at a simulated {} Hz, {how_long}",
         args.port.display(),
-        protocol(&args)?.name(),
+        protocol_name,
         args.vsync
     );
     match args.seconds {
