@@ -26,10 +26,26 @@ struct VertexIn {
 
 struct VertexOut {
     @builtin(position) clip: vec4<f32>,
-    @location(0) world_position: vec3<f32>,
-    @location(1) world_normal: vec3<f32>,
-    @location(2) color: vec4<f32>,
-    @location(3) @interpolate(flat) checker: f32,
+    // Lit colour: with one directional light and no highlights, lighting depends on the
+    // normal alone, so computing it per vertex is exact on the flat faces of boxes and smooth
+    // enough on the spheres, and leaves the fragment stage almost nothing to do (it is the
+    // cost that counts on a software rasterizer).
+    @location(0) color: vec3<f32>,
+    @location(1) floor_position: vec2<f32>,
+    @location(2) @interpolate(flat) checker: f32,
+}
+
+// Light arriving from above, in front and from the viewer's left; colours are linear.
+const KEY_DIRECTION: vec3<f32> = vec3<f32>(-0.45, 0.8, 0.55);
+const KEY_COLOR: vec3<f32> = vec3<f32>(0.85, 0.82, 0.78);
+const SKY_COLOR: vec3<f32> = vec3<f32>(0.32, 0.35, 0.42);
+const GROUND_COLOR: vec3<f32> = vec3<f32>(0.12, 0.11, 0.10);
+
+fn lit(albedo: vec3<f32>, normal: vec3<f32>) -> vec3<f32> {
+    let n = normalize(normal);
+    let key = max(dot(n, normalize(KEY_DIRECTION)), 0.0) * KEY_COLOR;
+    let ambient = mix(GROUND_COLOR, SKY_COLOR, n.y * 0.5 + 0.5);
+    return albedo * (key + ambient);
 }
 
 fn transform(in: VertexIn, view_proj: mat4x4<f32>) -> VertexOut {
@@ -38,9 +54,8 @@ fn transform(in: VertexIn, view_proj: mat4x4<f32>) -> VertexOut {
     let world = model * vec4<f32>(in.position, 1.0);
     var out: VertexOut;
     out.clip = view_proj * world;
-    out.world_position = world.xyz;
-    out.world_normal = normal_matrix * in.normal;
-    out.color = in.color;
+    out.color = lit(in.color.rgb, normal_matrix * in.normal);
+    out.floor_position = world.xz;
     out.checker = in.normal0.w;
     return out;
 }
@@ -61,22 +76,13 @@ fn vs_single(in: VertexIn) -> VertexOut {
     return transform(in, views.first);
 }
 
-// Light arriving from above, in front and from the viewer's left; colours are linear.
-const KEY_DIRECTION: vec3<f32> = vec3<f32>(-0.45, 0.8, 0.55);
-const KEY_COLOR: vec3<f32> = vec3<f32>(0.85, 0.82, 0.78);
-const SKY_COLOR: vec3<f32> = vec3<f32>(0.32, 0.35, 0.42);
-const GROUND_COLOR: vec3<f32> = vec3<f32>(0.12, 0.11, 0.10);
-
 @fragment
 fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
-    let n = normalize(in.world_normal);
-    let key = max(dot(n, normalize(KEY_DIRECTION)), 0.0) * KEY_COLOR;
-    let ambient = mix(GROUND_COLOR, SKY_COLOR, n.y * 0.5 + 0.5);
-    var albedo = in.color.rgb;
+    var color = in.color;
     if in.checker > 0.0 {
-        let cell = floor(in.world_position.xz / in.checker);
+        let cell = floor(in.floor_position / in.checker);
         let parity = abs(cell.x + cell.y) % 2.0;
-        albedo = albedo * mix(1.0, 0.7, parity);
+        color = color * mix(1.0, 0.7, parity);
     }
-    return vec4<f32>(albedo * (key + ambient), in.color.a);
+    return vec4<f32>(color, 1.0);
 }

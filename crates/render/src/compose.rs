@@ -123,6 +123,7 @@ impl Compositor {
                 color_format: format,
                 depth_format: None,
                 view_mask: 0,
+                cull_back_faces: false,
             },
         )?;
         Ok(compositor)

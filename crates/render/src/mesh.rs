@@ -1,4 +1,5 @@
-//! Vertex data of the unit shapes: a cube with flat faces and a UV sphere.
+//! Vertex data of the unit shapes: a cube with flat faces and a UV sphere. Every triangle is
+//! counter-clockwise seen from outside the shape, so back faces can be culled.
 
 /// Position and normal, as the scene shader's vertex input expects.
 #[repr(C)]
@@ -30,7 +31,13 @@ pub(crate) fn cube() -> Mesh {
                 position[v] = b;
                 vertices.push(Vertex { position, normal });
             }
-            indices.extend([0, 1, 2, 0, 2, 3].map(|i| base + i));
+            // The quad runs counter-clockwise about +axis; on the negative side, reverse it.
+            let quad = if sign > 0.0 {
+                [0, 1, 2, 0, 2, 3]
+            } else {
+                [0, 2, 1, 0, 3, 2]
+            };
+            indices.extend(quad.map(|i| base + i));
         }
     }
     Mesh { vertices, indices }
@@ -60,7 +67,13 @@ pub(crate) fn sphere(rings: u32, segments: u32) -> Mesh {
         for segment in 0..segments {
             let a = ring * row + segment;
             let b = a + row;
-            indices.extend([a, b, a + 1, a + 1, b, b + 1]);
+            // The triangles touching a pole would have no area: leave them out.
+            if ring > 0 {
+                indices.extend([a, a + 1, b]);
+            }
+            if ring + 1 < rings {
+                indices.extend([a + 1, b + 1, b]);
+            }
         }
     }
     Mesh { vertices, indices }
@@ -69,6 +82,27 @@ pub(crate) fn sphere(rings: u32, segments: u32) -> Mesh {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Every triangle has an area, and its normal (by the right-hand rule) points away from
+    /// the centre.
+    fn assert_outward_winding(mesh: &Mesh) {
+        for triangle in mesh.indices.chunks_exact(3) {
+            let p: Vec<glam::Vec3> = triangle
+                .iter()
+                .map(|&i| glam::Vec3::from(mesh.vertices[i as usize].position))
+                .collect();
+            let normal = (p[1] - p[0]).cross(p[2] - p[0]);
+            let centre = (p[0] + p[1] + p[2]) / 3.0;
+            assert!(normal.length() > 1e-5, "degenerate triangle {triangle:?}");
+            assert!(normal.dot(centre) > 0.0, "inward triangle {triangle:?}");
+        }
+    }
+
+    #[test]
+    fn triangles_wind_counter_clockwise_seen_from_outside() {
+        assert_outward_winding(&cube());
+        assert_outward_winding(&sphere(8, 12));
+    }
 
     #[test]
     fn cube_spans_the_unit_box_with_outward_normals() {

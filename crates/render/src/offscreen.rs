@@ -59,9 +59,13 @@ impl Output {
             reason: reason.to_string(),
         };
         match self {
-            Output::SideBySide if !width.is_multiple_of(2) => Err(bad("side by side needs an even width")),
+            Output::SideBySide if !width.is_multiple_of(2) => {
+                Err(bad("side by side needs an even width"))
+            }
             Output::SideBySide => Ok((width / 2, height)),
-            Output::TopBottom if !height.is_multiple_of(2) => Err(bad("top-bottom needs an even height")),
+            Output::TopBottom if !height.is_multiple_of(2) => {
+                Err(bad("top-bottom needs an even height"))
+            }
             Output::TopBottom => Ok((width, height / 2)),
             _ => Ok((width, height)),
         }
@@ -114,6 +118,8 @@ pub struct OffscreenRenderer {
     composed: Option<Composed>,
     eyes: EyeTarget,
     readback: Buffer,
+    /// The last render's images; kept so each frame reuses their memory.
+    images: Vec<RgbaImage>,
 }
 
 impl OffscreenRenderer {
@@ -150,8 +156,8 @@ impl OffscreenRenderer {
             }
             None => None,
         };
-        let images = if composed.is_some() { 1 } else { layers };
-        let bytes = u64::from(extent.width) * u64::from(extent.height) * 4 * u64::from(images);
+        let count = if composed.is_some() { 1 } else { layers };
+        let bytes = u64::from(extent.width) * u64::from(extent.height) * 4 * u64::from(count);
         let readback = Buffer::new(
             ctx,
             "readback",
@@ -159,6 +165,11 @@ impl OffscreenRenderer {
             vk::BufferUsageFlags::TRANSFER_DST,
             MemoryLocation::GpuToCpu,
         )?;
+        let image = RgbaImage {
+            width: extent.width,
+            height: extent.height,
+            pixels: vec![0; (bytes / u64::from(count)) as usize],
+        };
         Ok(OffscreenRenderer {
             ctx: ctx.clone(),
             output,
@@ -166,6 +177,7 @@ impl OffscreenRenderer {
             composed,
             eyes,
             readback,
+            images: vec![image; count as usize],
         })
     }
 
@@ -183,13 +195,15 @@ impl OffscreenRenderer {
             .collect()
     }
 
-    /// Renders `scene` seen by `camera` and returns the images (two for [`Output::Pair`]).
-    pub fn render(&mut self, scene: &Scene, camera: &StereoCamera) -> Result<Vec<RgbaImage>> {
+    /// Renders `scene` seen by `camera` and returns the images (two for [`Output::Pair`]),
+    /// valid until the next render.
+    pub fn render(&mut self, scene: &Scene, camera: &StereoCamera) -> Result<&[RgbaImage]> {
         camera.check().map_err(RenderError::BadCamera)?;
         let matrices = self.matrices(camera);
         let device = self.ctx.device();
+        let image_bytes = self.images.first().map_or(0, |i| i.pixels.len()).max(1);
         let this = &*self;
-        let images = self.ctx.one_shot(|cmd| {
+        self.ctx.one_shot(|cmd| {
             this.renderer.record(cmd, &this.eyes, scene, &matrices)?;
             let (image, layers, extent) = match (&this.composed, this.output.composition()) {
                 (Some(composed), Some(composition)) => {
@@ -254,20 +268,13 @@ impl OffscreenRenderer {
                     &vk::DependencyInfo::default().memory_barriers(&to_host),
                 );
             }
-            Ok((layers, extent, layer_bytes as usize))
+            Ok(())
         })?;
-        let (layers, extent, layer_bytes) = images;
         let mapped = self.readback.mapped();
-        Ok((0..layers as usize)
-            .map(|layer| RgbaImage {
-                width: extent.width,
-                height: extent.height,
-                pixels: mapped
-                    .get(layer * layer_bytes..(layer + 1) * layer_bytes)
-                    .unwrap_or_default()
-                    .to_vec(),
-            })
-            .collect())
+        for (image, bytes) in self.images.iter_mut().zip(mapped.chunks_exact(image_bytes)) {
+            image.pixels.copy_from_slice(bytes);
+        }
+        Ok(&self.images)
     }
 }
 

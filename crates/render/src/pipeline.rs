@@ -54,6 +54,8 @@ pub(crate) struct PipelineDesc<'a> {
     /// `None`: no depth attachment.
     pub depth_format: Option<vk::Format>,
     pub view_mask: u32,
+    /// Cull back faces, with the front face set per draw (`vkCmdSetFrontFace`).
+    pub cull_back_faces: bool,
 }
 
 pub(crate) fn create_pipeline(ctx: &Context, desc: &PipelineDesc<'_>) -> Result<vk::Pipeline> {
@@ -72,10 +74,13 @@ pub(crate) fn create_pipeline(ctx: &Context, desc: &PipelineDesc<'_>) -> Result<
     let viewport = vk::PipelineViewportStateCreateInfo::default()
         .viewport_count(1)
         .scissor_count(1);
-    // No culling: the shapes are closed, and a mirroring transform would flip the winding.
     let raster = vk::PipelineRasterizationStateCreateInfo::default()
         .polygon_mode(vk::PolygonMode::FILL)
-        .cull_mode(vk::CullModeFlags::NONE)
+        .cull_mode(if desc.cull_back_faces {
+            vk::CullModeFlags::BACK
+        } else {
+            vk::CullModeFlags::NONE
+        })
         .front_face(vk::FrontFace::COUNTER_CLOCKWISE)
         .line_width(1.0);
     let multisample = vk::PipelineMultisampleStateCreateInfo::default()
@@ -87,7 +92,10 @@ pub(crate) fn create_pipeline(ctx: &Context, desc: &PipelineDesc<'_>) -> Result<
     let attachments = [vk::PipelineColorBlendAttachmentState::default()
         .color_write_mask(vk::ColorComponentFlags::RGBA)];
     let blend = vk::PipelineColorBlendStateCreateInfo::default().attachments(&attachments);
-    let dynamic_states = [vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR];
+    let mut dynamic_states = vec![vk::DynamicState::VIEWPORT, vk::DynamicState::SCISSOR];
+    if desc.cull_back_faces {
+        dynamic_states.push(vk::DynamicState::FRONT_FACE);
+    }
     let dynamic = vk::PipelineDynamicStateCreateInfo::default().dynamic_states(&dynamic_states);
     let color_formats = [desc.color_format];
     let mut rendering = vk::PipelineRenderingCreateInfo::default()

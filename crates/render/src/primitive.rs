@@ -6,7 +6,7 @@ use glam::{Mat4, Vec3};
 use crate::stereo::{DepthRange, StereoCamera};
 
 /// A unit shape: the cube [-1, 1]³ or the sphere of radius 1 about the origin.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Shape {
     Box,
     Sphere,

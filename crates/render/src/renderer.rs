@@ -28,7 +28,7 @@ const INSTANCE_SIZE: usize = std::mem::size_of::<InstanceData>();
 pub const MAX_PRIMITIVES: usize = 65536 / INSTANCE_SIZE;
 
 /// Rings and segments of the sphere mesh.
-const SPHERE_DETAIL: (u32, u32) = (16, 24);
+const SPHERE_DETAIL: (u32, u32) = (10, 16);
 
 /// How to build a [`Renderer`].
 #[derive(Clone, Copy, Debug)]
@@ -63,6 +63,66 @@ impl MeshRange {
             vertex_offset: vertex_offset as i32,
         }
     }
+}
+
+/// One rendering pass: both eyes with multiview, or one eye.
+struct Pass<'a> {
+    color: vk::ImageView,
+    depth: vk::ImageView,
+    view_mask: u32,
+    pipeline: vk::Pipeline,
+    views: &'a [Mat4],
+}
+
+/// What instances of one draw share: the shape, and whether their transforms mirror
+/// (a negative determinant reverses the triangles' winding, so the front face flips).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+struct BatchKey {
+    shape: Shape,
+    mirrored: bool,
+}
+
+impl BatchKey {
+    fn of(primitive: &Primitive) -> BatchKey {
+        BatchKey {
+            shape: primitive.shape,
+            mirrored: Mat3::from_mat4(primitive.transform).determinant() < 0.0,
+        }
+    }
+
+    /// The meshes wind counter-clockwise seen from outside, and the projection keeps the image
+    /// upright, so an outside face is counter-clockwise as Vulkan counts it (as displayed);
+    /// a mirroring transform makes it clockwise.
+    fn front_face(self) -> vk::FrontFace {
+        if self.mirrored {
+            vk::FrontFace::CLOCKWISE
+        } else {
+            vk::FrontFace::COUNTER_CLOCKWISE
+        }
+    }
+}
+
+/// A run of instances sharing a key, as one instanced draw.
+struct Batch {
+    key: BatchKey,
+    first: u32,
+    count: u32,
+}
+
+/// The runs of equal keys in sorted instances.
+fn batches(instances: &[(BatchKey, InstanceData)]) -> Vec<Batch> {
+    let mut batches: Vec<Batch> = Vec::new();
+    for (index, (key, _)) in instances.iter().enumerate() {
+        match batches.last_mut() {
+            Some(batch) if batch.key == *key => batch.count += 1,
+            _ => batches.push(Batch {
+                key: *key,
+                first: index as u32,
+                count: 1,
+            }),
+        }
+    }
+    batches
 }
 
 /// A host-visible buffer holding `bytes` (small static data; CPU-visible memory is fine).
@@ -174,6 +234,7 @@ impl Renderer {
                     color_format: options.color_format,
                     depth_format: Some(ctx.device_info().depth_format),
                     view_mask,
+                    cull_back_faces: true,
                 },
             )
         };
@@ -214,13 +275,17 @@ impl Renderer {
                 layers: target.layers(),
             });
         }
-        let mut instances: Vec<(Shape, InstanceData)> = scene
+        let mut instances: Vec<(BatchKey, InstanceData)> = scene
             .primitives
             .iter()
-            .map(|p| (p.shape, instance_data(p, 0.0)))
+            .map(|p| (BatchKey::of(p), instance_data(p, 0.0)))
             .collect();
         if let Some(floor) = scene.floor {
-            instances.push((Shape::Box, instance_data(&floor.primitive(), floor.checker)));
+            let primitive = floor.primitive();
+            instances.push((
+                BatchKey::of(&primitive),
+                instance_data(&primitive, floor.checker),
+            ));
         }
         if instances.len() > MAX_PRIMITIVES {
             return Err(RenderError::TooManyPrimitives {
@@ -228,9 +293,10 @@ impl Renderer {
                 max: MAX_PRIMITIVES,
             });
         }
-        // Boxes first, then spheres: one instanced draw each.
-        instances.sort_by_key(|(shape, _)| *shape == Shape::Sphere);
-        let box_count = instances.iter().filter(|(s, _)| *s == Shape::Box).count() as u32;
+        // One instanced draw per batch; the sort is stable, so the floor (last) is drawn after
+        // the boxes in front of it and its hidden part fails the depth test early.
+        instances.sort_by_key(|(key, _)| *key);
+        let batches = batches(&instances);
         let data: Vec<InstanceData> = instances.into_iter().map(|(_, d)| d).collect();
         let device = self.ctx.device();
         let layers = target.layers();
@@ -265,37 +331,26 @@ impl Renderer {
                 );
             }
             transition(device, cmd, &begin_transitions(target));
-            let passes: Vec<(vk::ImageView, vk::ImageView, u32, vk::Pipeline, &[Mat4])> =
-                match (self.multiview, layers) {
-                    (Some(pipeline), 2) => vec![(
-                        target.color_view.view,
-                        target.depth_view.view,
-                        0b11,
-                        pipeline,
-                        views,
-                    )],
-                    _ => (0..layers as usize)
-                        .map(|layer| {
-                            (
-                                target.color_layer_views[layer].view,
-                                target.depth_layer_views[layer].view,
-                                0,
-                                self.single_view,
-                                &views[layer..=layer],
-                            )
-                        })
-                        .collect(),
-                };
-            for (color, depth, view_mask, pipeline, pass_views) in passes {
-                self.draw_pass(
-                    cmd,
-                    target,
-                    scene,
-                    (color, depth, view_mask),
+            let passes: Vec<Pass> = match (self.multiview, layers) {
+                (Some(pipeline), 2) => vec![Pass {
+                    color: target.color_view.view,
+                    depth: target.depth_view.view,
+                    view_mask: 0b11,
                     pipeline,
-                    pass_views,
-                    (box_count, data.len() as u32),
-                );
+                    views,
+                }],
+                _ => (0..layers as usize)
+                    .map(|layer| Pass {
+                        color: target.color_layer_views[layer].view,
+                        depth: target.depth_layer_views[layer].view,
+                        view_mask: 0,
+                        pipeline: self.single_view,
+                        views: &views[layer..=layer],
+                    })
+                    .collect(),
+            };
+            for pass in &passes {
+                self.draw_pass(cmd, target, scene, pass, &batches);
             }
             transition(device, cmd, &[end_transition(target)]);
         }
@@ -303,20 +358,18 @@ impl Renderer {
     }
 
     /// # Safety
-    /// `cmd` is recording outside rendering; the views belong to `target`.
-    #[allow(clippy::too_many_arguments)]
+    /// `cmd` is recording outside rendering; the pass's views belong to `target`.
     unsafe fn draw_pass(
         &self,
         cmd: vk::CommandBuffer,
         target: &EyeTarget,
         scene: &Scene,
-        (color, depth, view_mask): (vk::ImageView, vk::ImageView, u32),
-        pipeline: vk::Pipeline,
-        views: &[Mat4],
-        (box_count, instance_count): (u32, u32),
+        pass: &Pass<'_>,
+        batches: &[Batch],
     ) {
         let device = self.ctx.device();
         let extent = target.extent();
+        let (color, depth, view_mask, views) = (pass.color, pass.depth, pass.view_mask, pass.views);
         let color_attachment = [vk::RenderingAttachmentInfo::default()
             .image_view(color)
             .image_layout(vk::ImageLayout::COLOR_ATTACHMENT_OPTIMAL)
@@ -354,8 +407,8 @@ impl Renderer {
         // SAFETY: per this function's contract.
         unsafe {
             device.cmd_begin_rendering(cmd, &rendering);
-            if instance_count > 0 {
-                device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pipeline);
+            if !batches.is_empty() {
+                device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pass.pipeline);
                 set_viewport(device, cmd, extent);
                 device.cmd_push_constants(cmd, self.layout, vk::ShaderStageFlags::VERTEX, 0, &push);
                 device.cmd_bind_vertex_buffers(
@@ -365,21 +418,20 @@ impl Renderer {
                     &[0, 0],
                 );
                 device.cmd_bind_index_buffer(cmd, self.indices.buffer, 0, vk::IndexType::UINT32);
-                let draws = [
-                    (&self.cube, box_count, 0),
-                    (&self.sphere, instance_count - box_count, box_count),
-                ];
-                for (mesh, count, first) in draws {
-                    if count > 0 {
-                        device.cmd_draw_indexed(
-                            cmd,
-                            mesh.index_count,
-                            count,
-                            mesh.first_index,
-                            mesh.vertex_offset,
-                            first,
-                        );
-                    }
+                for batch in batches {
+                    let mesh = match batch.key.shape {
+                        Shape::Box => &self.cube,
+                        Shape::Sphere => &self.sphere,
+                    };
+                    device.cmd_set_front_face(cmd, batch.key.front_face());
+                    device.cmd_draw_indexed(
+                        cmd,
+                        mesh.index_count,
+                        batch.count,
+                        mesh.first_index,
+                        mesh.vertex_offset,
+                        batch.first,
+                    );
                 }
             }
             device.cmd_end_rendering(cmd);

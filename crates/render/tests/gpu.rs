@@ -40,7 +40,7 @@ fn render(
         },
     )
     .unwrap();
-    renderer.render(scene, camera).unwrap()
+    renderer.render(scene, camera).unwrap().to_vec()
 }
 
 fn solid(shape: Shape, at: Vec3, scale: Vec3, color: [f32; 4]) -> Primitive {
@@ -175,6 +175,50 @@ fn solid_parts_hide_what_is_behind_them() {
             image.pixel(74, 45)
         );
     }
+    assert_no_validation_errors(&ctx);
+}
+
+#[test]
+fn back_faces_are_culled_and_mirrored_parts_still_show_their_outside() {
+    // A white cube facing the camera: its front face is lit by the key light, its inside
+    // (what a wrong cull would show) only by the ambient light. Mirroring the cube in x gives
+    // the same cube, so the image must not change.
+    let ctx = context();
+    let white = [0.8, 0.8, 0.8, 1.0];
+    let at = Vec3::new(0.0, 1.3, 0.0);
+    let plain = Mat4::from_translation(at) * Mat4::from_scale(Vec3::splat(0.5));
+    let mirrored = plain * Mat4::from_scale(Vec3::new(-1.0, 1.0, 1.0));
+    let image_of = |transform| {
+        let scene = Scene {
+            primitives: vec![Primitive {
+                shape: Shape::Box,
+                transform,
+                color: white,
+            }],
+            floor: None,
+            ..Scene::default()
+        };
+        render(
+            &ctx,
+            Output::Mono,
+            (96, 72),
+            true,
+            &scene,
+            &StereoCamera::default(),
+        )
+        .remove(0)
+    };
+    let (plain, mirrored) = (image_of(plain), image_of(mirrored));
+    let [r, g, b, _] = plain.pixel(48, 36);
+    assert!(
+        r > 160 && g > 160 && b > 160,
+        "the lit front face shows: {:?}",
+        [r, g, b]
+    );
+    assert!(
+        max_difference(&plain, &mirrored) <= 1,
+        "a mirrored cube looks the same"
+    );
     assert_no_validation_errors(&ctx);
 }
 
