@@ -520,7 +520,8 @@ impl ApplicationHandler for App {
         };
         let response = windowed.egui.on_window_event(&windowed.window, &event);
         let consumed = response.consumed;
-        self.ui_dirty |= response.repaint;
+        // Our own redraw requests (every frame) are no reason to lay the menus out again.
+        self.ui_dirty |= response.repaint && event != WindowEvent::RedrawRequested;
         match event {
             WindowEvent::CloseRequested => event_loop.exit(),
             WindowEvent::Resized(size) => windowed.gpu.resize(size.width, size.height),
