@@ -10,8 +10,13 @@ fn render_fails(args: &[&str]) -> String {
 
 fn entries(dir: &std::path::Path) -> Vec<String> {
     std::fs::read_dir(dir)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .expect("the test folder lists")
+        .map(|e| {
+            e.expect("a folder entry")
+                .file_name()
+                .to_string_lossy()
+                .into_owned()
+        })
         .collect()
 }
 

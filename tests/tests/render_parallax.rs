@@ -12,7 +12,7 @@ const WIDTH: u32 = 480;
 
 /// Disparity of the body (right image minus left image), pixels.
 fn body_disparity(zero_parallax_z: f32, frame: u32, turn: f32) -> f64 {
-    let dir = tempfile::tempdir().unwrap();
+    let dir = tempfile::tempdir().expect("a temporary folder");
     let out = dir.path().join("pair.png");
     let z = zero_parallax_z.to_string();
     let frame = frame.to_string();

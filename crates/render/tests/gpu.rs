@@ -39,8 +39,8 @@ fn render(
             multiview,
         },
     )
-    .unwrap();
-    renderer.render(scene, camera).unwrap().to_vec()
+    .expect("an offscreen renderer");
+    renderer.render(scene, camera).expect("a render").to_vec()
 }
 
 fn solid(shape: Shape, at: Vec3, scale: Vec3, color: [f32; 4]) -> Primitive {

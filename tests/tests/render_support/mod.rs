@@ -2,6 +2,8 @@
 //! in an image, and comparing against reference images with a tolerance.
 
 #![allow(dead_code)] // each test file uses its own subset
+// Test support: a failed unwrap is the test failing.
+#![allow(clippy::unwrap_used)]
 
 use std::path::{Path, PathBuf};
 
