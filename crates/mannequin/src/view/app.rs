@@ -166,6 +166,7 @@ impl App {
                     validation_errors: w.gpu.validation_errors(),
                     script_errors: &self.script_errors,
                     screenshots: &self.screenshots,
+                    reports_dropped: self.publisher.dropped,
                     elapsed: self.started.elapsed(),
                     cpu: &self.cpu,
                 },

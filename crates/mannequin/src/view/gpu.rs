@@ -179,6 +179,15 @@ impl WindowGpu {
         )
         .context("creating the menu renderer")?;
         let seen_generation = swapchain.generation();
+        let offered: Vec<String> = swapchain
+            .supported_present_modes()?
+            .iter()
+            .map(|mode| format!("{mode:?}"))
+            .collect();
+        tracing::info!(
+            offered = offered.join(", "),
+            "present modes the window's surface offers"
+        );
         tracing::info!(
             device = %ctx.device_info().name,
             present_mode = swapchain.present_mode().name(),

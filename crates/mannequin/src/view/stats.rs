@@ -116,6 +116,8 @@ pub struct Stats {
     pub validation_errors: u64,
     pub script_errors: Vec<ScriptError>,
     pub screenshots: Vec<String>,
+    /// Refresh reports a listener's full queue turned away (the render loop never waits).
+    pub reports_dropped: u64,
     pub elapsed_seconds: f64,
     pub presents_per_second: f64,
     /// CPU time per present of the render loop itself (commands, animation, menus, recording,
@@ -134,6 +136,7 @@ pub struct RunFacts<'a> {
     pub validation_errors: u64,
     pub script_errors: &'a [ScriptError],
     pub screenshots: &'a [String],
+    pub reports_dropped: u64,
     pub elapsed: Duration,
     pub cpu: &'a CpuTimes,
 }
@@ -163,6 +166,7 @@ impl Stats {
             validation_errors: facts.validation_errors,
             script_errors: facts.script_errors.to_vec(),
             screenshots: facts.screenshots.to_vec(),
+            reports_dropped: facts.reports_dropped,
             elapsed_seconds: seconds,
             presents_per_second: if seconds > 0.0 {
                 eyes.presents as f64 / seconds
@@ -238,6 +242,7 @@ mod tests {
                 validation_errors: 0,
                 script_errors: &[],
                 screenshots: &[],
+                reports_dropped: 0,
                 elapsed: Duration::from_secs(2),
                 cpu: &cpu,
             },
