@@ -26,13 +26,15 @@ struct VertexIn {
 
 struct VertexOut {
     @builtin(position) clip: vec4<f32>,
-    // Lit colour: with one directional light and no highlights, lighting depends on the
-    // normal alone, so computing it per vertex is exact on the flat faces of boxes and smooth
-    // enough on the spheres, and leaves the fragment stage almost nothing to do (it is the
-    // cost that counts on a software rasterizer).
+    // The lit colour, already sRGB-encoded, and its darker checker square. With one
+    // directional light and no highlights, lighting depends on the normal alone: per vertex it
+    // is exact on the flat faces of boxes and the floor and smooth enough on the spheres. The
+    // fragment stage is left almost nothing to do, which is what counts on a software
+    // rasterizer; the colour attachment is a UNORM view of an sRGB image (see target.rs).
     @location(0) color: vec3<f32>,
-    @location(1) floor_position: vec2<f32>,
-    @location(2) @interpolate(flat) checker: f32,
+    @location(1) dark: vec3<f32>,
+    @location(2) floor_position: vec2<f32>,
+    @location(3) @interpolate(flat) checker: f32,
 }
 
 // Light arriving from above, in front and from the viewer's left; colours are linear.
@@ -40,6 +42,8 @@ const KEY_DIRECTION: vec3<f32> = vec3<f32>(-0.45, 0.8, 0.55);
 const KEY_COLOR: vec3<f32> = vec3<f32>(0.85, 0.82, 0.78);
 const SKY_COLOR: vec3<f32> = vec3<f32>(0.32, 0.35, 0.42);
 const GROUND_COLOR: vec3<f32> = vec3<f32>(0.12, 0.11, 0.10);
+// Brightness of the floor's dark checker squares.
+const CHECKER_DARK: f32 = 0.7;
 
 fn lit(albedo: vec3<f32>, normal: vec3<f32>) -> vec3<f32> {
     let n = normalize(normal);
@@ -48,13 +52,26 @@ fn lit(albedo: vec3<f32>, normal: vec3<f32>) -> vec3<f32> {
     return albedo * (key + ambient);
 }
 
+// The sRGB transfer function (IEC 61966-2-1), with the power 1/2.4 fitted by square roots
+// (Ian Taylor's fit, within 0.25/255 of the exact curve).
+fn encode_srgb(linear: vec3<f32>) -> vec3<f32> {
+    let c = clamp(linear, vec3<f32>(0.0), vec3<f32>(1.0));
+    let s1 = sqrt(c);
+    let s2 = sqrt(s1);
+    let s3 = sqrt(s2);
+    let curve = 0.662002687 * s1 + 0.684122060 * s2 - 0.323583601 * s3 - 0.0225411470 * c;
+    return select(curve, c * 12.92, c <= vec3<f32>(0.0031308));
+}
+
 fn transform(in: VertexIn, view_proj: mat4x4<f32>) -> VertexOut {
     let model = mat4x4<f32>(in.model0, in.model1, in.model2, in.model3);
     let normal_matrix = mat3x3<f32>(in.normal0.xyz, in.normal1.xyz, in.normal2.xyz);
     let world = model * vec4<f32>(in.position, 1.0);
+    let color = lit(in.color.rgb, normal_matrix * in.normal);
     var out: VertexOut;
     out.clip = view_proj * world;
-    out.color = lit(in.color.rgb, normal_matrix * in.normal);
+    out.color = encode_srgb(color);
+    out.dark = encode_srgb(color * CHECKER_DARK);
     out.floor_position = world.xz;
     out.checker = in.normal0.w;
     return out;
@@ -78,11 +95,11 @@ fn vs_single(in: VertexIn) -> VertexOut {
 
 @fragment
 fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
-    var color = in.color;
     if in.checker > 0.0 {
         let cell = floor(in.floor_position / in.checker);
-        let parity = abs(cell.x + cell.y) % 2.0;
-        color = color * mix(1.0, 0.7, parity);
+        if abs(cell.x + cell.y) % 2.0 == 1.0 {
+            return vec4<f32>(in.dark, 1.0);
+        }
     }
-    return vec4<f32>(color, 1.0);
+    return vec4<f32>(in.color, 1.0);
 }

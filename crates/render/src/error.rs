@@ -72,6 +72,18 @@ pub enum RenderError {
         layers: u32,
     },
 
+    #[error(
+        "colour format {0:?} is not supported: eye images are 8-bit sRGB \
+         (R8G8B8A8_SRGB or B8G8R8A8_SRGB)"
+    )]
+    UnsupportedFormat(ash::vk::Format),
+
+    #[error("the renderer draws {renderer:?} but the eye image is {target:?}")]
+    FormatMismatch {
+        renderer: ash::vk::Format,
+        target: ash::vk::Format,
+    },
+
     #[error("the stereo camera is not usable: {0}")]
     BadCamera(String),
 }

@@ -101,9 +101,11 @@ impl Image {
         extent: vk::Extent2D,
         layers: u32,
         usage: vk::ImageUsageFlags,
+        flags: vk::ImageCreateFlags,
     ) -> Result<Image> {
         let device = ctx.device();
         let info = vk::ImageCreateInfo::default()
+            .flags(flags)
             .image_type(vk::ImageType::TYPE_2D)
             .format(format)
             .extent(vk::Extent3D {
@@ -150,6 +152,11 @@ impl Image {
     /// A view of `count` layers from `first`, as a 2D array (the form multiview and the
     /// compositor's `texture_2d_array` expect).
     pub(crate) fn view(&self, first: u32, count: u32) -> Result<ImageView> {
+        self.view_as(self.format, first, count)
+    }
+
+    /// Like [`Image::view`], in another compatible format (the image must be mutable).
+    pub(crate) fn view_as(&self, format: vk::Format, first: u32, count: u32) -> Result<ImageView> {
         let aspect = if is_depth(self.format) {
             vk::ImageAspectFlags::DEPTH
         } else {
@@ -158,7 +165,7 @@ impl Image {
         let info = vk::ImageViewCreateInfo::default()
             .image(self.image)
             .view_type(vk::ImageViewType::TYPE_2D_ARRAY)
-            .format(self.format)
+            .format(format)
             .subresource_range(vk::ImageSubresourceRange {
                 aspect_mask: aspect,
                 base_mip_level: 0,

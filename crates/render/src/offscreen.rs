@@ -146,6 +146,7 @@ impl OffscreenRenderer {
                     extent,
                     1,
                     vk::ImageUsageFlags::COLOR_ATTACHMENT | vk::ImageUsageFlags::TRANSFER_SRC,
+                    vk::ImageCreateFlags::empty(),
                 )?;
                 Some(Composed {
                     view: image.view(0, 1)?,

@@ -11,7 +11,7 @@ use crate::memory::{full_range, transition, Buffer, Transition};
 use crate::mesh::{self, Mesh, Vertex};
 use crate::pipeline::{create_pipeline, set_viewport, spirv, PipelineDesc, ShaderModule};
 use crate::primitive::{Primitive, Scene, Shape};
-use crate::target::EyeTarget;
+use crate::target::{attachment_format, EyeTarget};
 
 /// Per-instance data, as the scene shader's instance attributes expect (128 bytes).
 #[repr(C)]
@@ -33,7 +33,8 @@ const SPHERE_DETAIL: (u32, u32) = (10, 16);
 /// How to build a [`Renderer`].
 #[derive(Clone, Copy, Debug)]
 pub struct RendererOptions {
-    /// Format of the eye images it draws into ([`EyeTarget::color_format`]).
+    /// Format of the eye images it draws into ([`EyeTarget::color_format`]): `R8G8B8A8_SRGB`
+    /// or `B8G8R8A8_SRGB`.
     pub color_format: vk::Format,
     /// Use multiview when the device has it; `false` forces one pass per eye.
     pub multiview: bool,
@@ -158,6 +159,7 @@ pub struct Renderer {
 
 impl Renderer {
     pub fn new(ctx: &Context, options: &RendererOptions) -> Result<Renderer> {
+        let attachment = attachment_format(options.color_format)?;
         let (cube, sphere) = (mesh::cube(), mesh::sphere(SPHERE_DETAIL.0, SPHERE_DETAIL.1));
         let vertices: Vec<Vertex> = cube
             .vertices
@@ -231,7 +233,7 @@ impl Renderer {
                     vertex_input: vk::PipelineVertexInputStateCreateInfo::default()
                         .vertex_binding_descriptions(&BINDINGS)
                         .vertex_attribute_descriptions(&ATTRIBUTES),
-                    color_format: options.color_format,
+                    color_format: attachment,
                     depth_format: Some(ctx.device_info().depth_format),
                     view_mask,
                     cull_back_faces: true,
@@ -269,6 +271,12 @@ impl Renderer {
         scene: &Scene,
         views: &[Mat4],
     ) -> Result<()> {
+        if target.color_format() != self.color_format {
+            return Err(RenderError::FormatMismatch {
+                renderer: self.color_format,
+                target: target.color_format(),
+            });
+        }
         if views.len() != target.layers() as usize {
             return Err(RenderError::ViewCountMismatch {
                 views: views.len(),
@@ -333,7 +341,7 @@ impl Renderer {
             transition(device, cmd, &begin_transitions(target));
             let passes: Vec<Pass> = match (self.multiview, layers) {
                 (Some(pipeline), 2) => vec![Pass {
-                    color: target.color_view.view,
+                    color: target.attachment_view.view,
                     depth: target.depth_view.view,
                     view_mask: 0b11,
                     pipeline,
@@ -341,7 +349,7 @@ impl Renderer {
                 }],
                 _ => (0..layers as usize)
                     .map(|layer| Pass {
-                        color: target.color_layer_views[layer].view,
+                        color: target.attachment_layer_views[layer].view,
                         depth: target.depth_layer_views[layer].view,
                         view_mask: 0,
                         pipeline: self.single_view,
@@ -377,7 +385,8 @@ impl Renderer {
             .store_op(vk::AttachmentStoreOp::STORE)
             .clear_value(vk::ClearValue {
                 color: vk::ClearColorValue {
-                    float32: scene.background,
+                    // Written through the UNORM view, so encoded like the shader's colours.
+                    float32: encoded_background(scene.background),
                 },
             })];
         let depth_attachment = vk::RenderingAttachmentInfo::default()
@@ -595,6 +604,21 @@ unsafe fn memory_barrier(
     let dependency = vk::DependencyInfo::default().memory_barriers(&barrier);
     // SAFETY: per this function's contract.
     unsafe { device.cmd_pipeline_barrier2(cmd, &dependency) };
+}
+
+/// The sRGB-encoded colour for a linear RGBA clear colour (alpha stays linear).
+fn encoded_background([r, g, b, a]: [f32; 4]) -> [f32; 4] {
+    [encode_srgb(r), encode_srgb(g), encode_srgb(b), a]
+}
+
+/// The sRGB transfer function (IEC 61966-2-1), exact.
+fn encode_srgb(linear: f32) -> f32 {
+    let c = linear.clamp(0.0, 1.0);
+    if c <= 0.0031308 {
+        c * 12.92
+    } else {
+        1.055 * c.powf(1.0 / 2.4) - 0.055
+    }
 }
 
 /// The bytes of plain-old-data values (f32/u32 arrays and `#[repr(C)]` structs of them).

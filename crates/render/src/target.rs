@@ -7,15 +7,29 @@ use crate::context::Context;
 use crate::error::{RenderError, Result};
 use crate::memory::{Image, ImageView};
 
+/// The colour image is sRGB, but the renderer writes it through a UNORM view with colours it
+/// has encoded itself: on a software rasterizer that is several times cheaper than encoding on
+/// store. Readers see an ordinary sRGB image (sampling decodes, copies carry the bytes).
 pub struct EyeTarget {
     pub(crate) color: Image,
     pub(crate) depth: Image,
-    /// All layers as one 2D-array view (multiview rendering, sampling).
+    /// All layers as one 2D-array sRGB view, for sampling.
     pub(crate) color_view: ImageView,
+    /// All layers as one 2D-array UNORM view (multiview rendering).
+    pub(crate) attachment_view: ImageView,
     pub(crate) depth_view: ImageView,
-    /// One view per layer (two-pass rendering).
-    pub(crate) color_layer_views: Vec<ImageView>,
+    /// One UNORM view per layer (two-pass rendering).
+    pub(crate) attachment_layer_views: Vec<ImageView>,
     pub(crate) depth_layer_views: Vec<ImageView>,
+}
+
+/// The UNORM twin an 8-bit sRGB colour format is written through.
+pub(crate) fn attachment_format(format: vk::Format) -> Result<vk::Format> {
+    match format {
+        vk::Format::R8G8B8A8_SRGB => Ok(vk::Format::R8G8B8A8_UNORM),
+        vk::Format::B8G8R8A8_SRGB => Ok(vk::Format::B8G8R8A8_UNORM),
+        other => Err(RenderError::UnsupportedFormat(other)),
+    }
 }
 
 /// Checks an image size against the device's limit.
@@ -39,7 +53,8 @@ pub(crate) fn check_size(ctx: &Context, width: u32, height: u32) -> Result<vk::E
 }
 
 impl EyeTarget {
-    /// An eye image of `layers` (1 or 2) layers of `width`×`height` in `color_format`.
+    /// An eye image of `layers` (1 or 2) layers of `width`×`height` in `color_format`
+    /// (`R8G8B8A8_SRGB` or `B8G8R8A8_SRGB`).
     pub fn new(
         ctx: &Context,
         width: u32,
@@ -49,6 +64,7 @@ impl EyeTarget {
     ) -> Result<EyeTarget> {
         let extent = check_size(ctx, width, height)?;
         let layers = layers.clamp(1, 2);
+        let attachment = attachment_format(color_format)?;
         let color = Image::new(
             ctx,
             "eye colour",
@@ -58,6 +74,7 @@ impl EyeTarget {
             vk::ImageUsageFlags::COLOR_ATTACHMENT
                 | vk::ImageUsageFlags::SAMPLED
                 | vk::ImageUsageFlags::TRANSFER_SRC,
+            vk::ImageCreateFlags::MUTABLE_FORMAT,
         )?;
         let depth = Image::new(
             ctx,
@@ -66,11 +83,13 @@ impl EyeTarget {
             extent,
             layers,
             vk::ImageUsageFlags::DEPTH_STENCIL_ATTACHMENT,
+            vk::ImageCreateFlags::empty(),
         )?;
         let color_view = color.view(0, layers)?;
+        let attachment_view = color.view_as(attachment, 0, layers)?;
         let depth_view = depth.view(0, layers)?;
-        let color_layer_views = (0..layers)
-            .map(|layer| color.view(layer, 1))
+        let attachment_layer_views = (0..layers)
+            .map(|layer| color.view_as(attachment, layer, 1))
             .collect::<Result<Vec<_>>>()?;
         let depth_layer_views = (0..layers)
             .map(|layer| depth.view(layer, 1))
@@ -79,8 +98,9 @@ impl EyeTarget {
             color,
             depth,
             color_view,
+            attachment_view,
             depth_view,
-            color_layer_views,
+            attachment_layer_views,
             depth_layer_views,
         })
     }
@@ -103,7 +123,7 @@ impl EyeTarget {
         self.color.image
     }
 
-    /// All colour layers as a 2D-array view.
+    /// All colour layers as a 2D-array view in the sRGB format (sampling decodes).
     pub fn color_view(&self) -> vk::ImageView {
         self.color_view.view
     }

@@ -422,6 +422,15 @@ fn too_many_primitives_and_wrong_view_counts_are_errors() {
         1
     );
 
+    let linear = RendererOptions {
+        color_format: ash::vk::Format::R16G16B16A16_SFLOAT,
+        ..RendererOptions::default()
+    };
+    let error = Renderer::new(&ctx, &linear).err().expect("only 8-bit sRGB");
+    assert!(
+        matches!(error, RenderError::UnsupportedFormat(_)),
+        "{error}"
+    );
     let renderer = Renderer::new(&ctx, &RendererOptions::default()).unwrap();
     let target = EyeTarget::new(&ctx, 16, 16, 2, OUTPUT_FORMAT).unwrap();
     let error = ctx
