@@ -61,9 +61,9 @@ fn start_xvfb() -> String {
     panic!("no free X display number for Xvfb");
 }
 
-/// Runs `mannequin view ARGS…` on the test display with validation on, and a time limit.
-pub fn view(args: &[&str], dir: &Path) -> Output {
-    let mut child = Command::new(mannequin_bin())
+/// Starts `mannequin view ARGS…` in `dir` on the test display, validation on.
+pub fn spawn_view(args: &[&str], dir: &Path) -> Child {
+    Command::new(mannequin_bin())
         .arg("view")
         .args(args)
         .current_dir(dir)
@@ -77,7 +77,12 @@ pub fn view(args: &[&str], dir: &Path) -> Output {
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
-        .expect("mannequin runs");
+        .expect("mannequin runs")
+}
+
+/// Runs `mannequin view ARGS…` on the test display with validation on, and a time limit.
+pub fn view(args: &[&str], dir: &Path) -> Output {
+    let mut child = spawn_view(args, dir);
     let started = Instant::now();
     loop {
         match child.try_wait().expect("waiting for the viewer") {

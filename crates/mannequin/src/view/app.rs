@@ -160,6 +160,7 @@ impl App {
                     present_mode: w.gpu.present_mode().name(),
                     stereo_mode: self.controls.effective_mode().name(),
                     swap_eyes: self.controls.swap_eyes,
+                    profile: &self.motion.profile,
                     extent: (extent.width, extent.height),
                     swapchain_recreations: w.gpu.recreations,
                     validation_enabled: w.gpu.validation_enabled(),

@@ -320,7 +320,8 @@ fn stereo_menu(ui: &mut egui::Ui, controls: &Controls, commands: &mut Vec<Comman
                 (StereoMode::SideBySide, "3"),
             ] {
                 let chosen = controls.stereo_mode == mode;
-                let label = format!("{} {}", if chosen { "●" } else { "○" }, mode.name());
+                // ☑/☐ as for the switches: egui's built-in fonts have no filled radio glyph.
+                let label = format!("{} {}", if chosen { "☑" } else { "☐" }, mode.name());
                 push_if(
                     item(ui, &label, key),
                     Command::Control(Control::StereoMode(mode)),

@@ -108,6 +108,9 @@ pub struct Stats {
     pub refreshes: u64,
     pub stereo_mode: String,
     pub swap_eyes: bool,
+    /// The person at exit: name and the measures that were set (the others follow them).
+    pub body_name: String,
+    pub body_measures: std::collections::BTreeMap<String, f32>,
     pub width: u32,
     pub height: u32,
     pub swapchain_recreations: u64,
@@ -130,6 +133,7 @@ pub struct RunFacts<'a> {
     pub present_mode: &'a str,
     pub stereo_mode: &'a str,
     pub swap_eyes: bool,
+    pub profile: &'a body::Profile,
     pub extent: (u32, u32),
     pub swapchain_recreations: u64,
     pub validation_enabled: bool,
@@ -159,6 +163,13 @@ impl Stats {
             refreshes: eyes.refreshes,
             stereo_mode: facts.stereo_mode.to_string(),
             swap_eyes: facts.swap_eyes,
+            body_name: facts.profile.name.clone(),
+            body_measures: facts
+                .profile
+                .size
+                .set_measures()
+                .map(|(measure, value)| (measure.name().to_string(), value))
+                .collect(),
             width: facts.extent.0,
             height: facts.extent.1,
             swapchain_recreations: facts.swapchain_recreations,
@@ -236,6 +247,7 @@ mod tests {
                 present_mode: "fifo",
                 stereo_mode: "frame-sequential",
                 swap_eyes: false,
+                profile: &body::Profile::default(),
                 extent: (640, 360),
                 swapchain_recreations: 1,
                 validation_enabled: true,
@@ -257,6 +269,7 @@ mod tests {
         assert_eq!(json["cpu_per_present"]["mean_scene_us"], 10.0);
         assert_eq!(json["cpu_per_present"]["mean_menus_us"], 160.0);
         assert_eq!(json["eye_sequence"].as_str().map(str::len), Some(64));
+        assert_eq!(json["body_measures"]["torso_height"], 0.8);
     }
 
     #[test]
