@@ -64,6 +64,10 @@ wait 200
     assert_eq!(stats["repeated_refreshes"], 0);
     assert_eq!(stats["validation_enabled"], true);
     assert_eq!(stats["validation_errors"], 0, "{stderr}");
+    // Nothing from the validation layer at all, teardown included (leaks are reported there,
+    // after the stats were counted).
+    // (The messenger's log lines carry the message kind: `kind=VALIDATION`.)
+    assert!(!stderr.contains("kind="), "{stderr}");
     // The bad line is reported with its number and the run went on.
     let errors = stats["script_errors"].as_array().unwrap();
     assert_eq!(errors.len(), 1, "{stats}");
