@@ -332,7 +332,10 @@ impl App {
         if let Some(written) = outcome.screenshot_written {
             self.note_screenshot(written);
         }
-        if outcome.presented.is_some() {
+        if outcome.presented.is_none() {
+            // Minimised (no area to draw) or just rebuilt: do not spin the CPU meanwhile.
+            std::thread::sleep(std::time::Duration::from_millis(5));
+        } else {
             self.cpu.record(FramePhases {
                 scene: scene_done - frame_started,
                 menus: menus_done - scene_done,
