@@ -12,6 +12,7 @@
 //! ```
 
 use crate::clip::{Clip, Keyframe, Repeat};
+use body::source::{line_column, name_list};
 use body::{Axis, Joint, Part, Pose};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -111,7 +112,7 @@ impl Clip {
                         format!(
                             "unknown joint `{}`; expected `time`, `base` or one of: {}",
                             name.get_ref(),
-                            joint_names()
+                            name_list(&Joint::ALL, |j| j.name())
                         ),
                     )
                 })?;
@@ -216,24 +217,6 @@ fn axis_angles(value: &toml::Value) -> Result<glam::Vec3, String> {
         })?;
     }
     Ok(angles)
-}
-
-fn line_column(text: &str, offset: usize) -> (usize, usize) {
-    let before = &text[..offset.min(text.len())];
-    let line = before.matches('\n').count() + 1;
-    let column = before
-        .rfind('\n')
-        .map_or(before.len(), |nl| before.len() - nl - 1)
-        + 1;
-    (line, column)
-}
-
-fn joint_names() -> String {
-    Joint::ALL
-        .iter()
-        .map(|j| j.name())
-        .collect::<Vec<_>>()
-        .join(", ")
 }
 
 #[cfg(test)]

@@ -10,6 +10,7 @@ pub mod pose;
 pub mod profile;
 pub mod size;
 pub mod skeleton;
+pub mod source;
 
 pub use kinematics::{Body, PosedBody, PosedPrimitive, Shape};
 pub use limits::{JointLimit, JointLimits, Range};

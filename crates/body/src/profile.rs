@@ -14,6 +14,7 @@
 use crate::limits::{JointLimits, Range};
 use crate::size::{BodySize, Measure};
 use crate::skeleton::{Axis, Joint};
+use crate::source::{line_column, name_list};
 use serde::Deserialize;
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -201,7 +202,7 @@ impl Profile {
                     format!(
                         "unknown measure `{}`; expected one of: {}",
                         key.get_ref(),
-                        measure_names()
+                        name_list(&settable_measures(), |m| m.name())
                     ),
                 )
             })?;
@@ -216,7 +217,7 @@ impl Profile {
                     format!(
                         "unknown joint `{}`; expected one of: {}",
                         key.get_ref(),
-                        joint_names()
+                        name_list(&Joint::ALL, |j| j.name())
                     ),
                 )
             })?;
@@ -347,32 +348,8 @@ struct LimitFile {
     clamped: Option<bool>,
 }
 
-/// 1-based line and column of a byte offset.
-fn line_column(text: &str, offset: usize) -> (usize, usize) {
-    let before = &text[..offset.min(text.len())];
-    let line = before.matches('\n').count() + 1;
-    let column = before
-        .rfind('\n')
-        .map_or(before.len(), |nl| before.len() - nl - 1)
-        + 1;
-    (line, column)
-}
-
-fn measure_names() -> String {
-    Measure::ALL
-        .iter()
-        .filter(|m| m.settable())
-        .map(|m| m.name())
-        .collect::<Vec<_>>()
-        .join(", ")
-}
-
-fn joint_names() -> String {
-    Joint::ALL
-        .iter()
-        .map(|j| j.name())
-        .collect::<Vec<_>>()
-        .join(", ")
+fn settable_measures() -> Vec<Measure> {
+    Measure::ALL.into_iter().filter(|m| m.settable()).collect()
 }
 
 #[cfg(test)]
