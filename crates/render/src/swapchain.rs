@@ -217,11 +217,6 @@ impl Swapchain {
         }
     }
 
-    /// Whether the swapchain will be recreated before the next image.
-    pub fn is_stale(&self) -> bool {
-        self.stale
-    }
-
     /// The next image to draw into; `acquired` is signalled when it may be written.
     pub fn acquire(&mut self, acquired: vk::Semaphore) -> Result<Acquired, SwapchainError> {
         if self.stale {

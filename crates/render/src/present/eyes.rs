@@ -136,10 +136,6 @@ impl EyeBook {
         self.source
     }
 
-    pub fn set_period(&mut self, period: Option<Duration>) {
-        self.period = period;
-    }
-
     /// The eye the next image must show: images alternate, starting with the left.
     pub fn next_eye(&self) -> Eye {
         if (self.next_present_id - FIRST_PRESENT_ID).is_multiple_of(2) {
