@@ -1,10 +1,9 @@
-//! The viewer used as a person would: keyboard shortcuts, a click in the menu bar, the size
-//! dialog filled in and confirmed, Esc to quit — real X input events from `xdotool` (Debian
+//! The viewer used as a person would: keyboard shortcuts, clicks in the menu bar, the size
+//! dialog filled in and confirmed, a file prompt, Esc to quit — real X input events from `xdotool` (Debian
 //! package `xdotool`, installed by tools/env.sh) on the test display.
 
 mod view_support;
 
-use std::path::Path;
 use std::process::{Child, Command};
 use std::time::{Duration, Instant};
 
@@ -134,6 +133,11 @@ fn shortcuts_menus_and_the_size_dialog() {
     key(&["ctrl+a"]);
     xdotool(&["type", "--delay", "30", "1.2"]);
     click(&window, 36, 396); // OK
+    click(&window, 19, 11); // the File menu
+    click(&window, 60, 252); // Save body profile...
+    click(&window, 160, 84); // its File field
+    xdotool(&["type", "--delay", "30", "ann.toml"]);
+    key(&["Return"]);
     key(&["Escape"]); // File › Quit
 
     let started = Instant::now();
@@ -163,5 +167,10 @@ fn shortcuts_menus_and_the_size_dialog() {
     assert_eq!(stats["body_name"], "Ann Lee", "{stats}");
     assert_eq!(stats["body_measures"]["torso_height"], 1.2, "{stats}");
     assert_eq!(stats["validation_errors"], 0, "{stderr}");
-    assert!(Path::new(&dir.path().join("mannequin-3.png")).exists());
+    // File › Save body profile… wrote the person as the dialog left them.
+    let saved = std::fs::read_to_string(dir.path().join("ann.toml")).expect("ann.toml saved");
+    assert!(
+        saved.contains("name = \"Ann Lee\"") && saved.contains("torso_height = 1.2"),
+        "{saved}"
+    );
 }
