@@ -141,3 +141,40 @@ fn an_existing_file_is_replaced_whole() {
         "no temporary file left"
     );
 }
+
+#[test]
+fn a_machine_without_a_vulkan_driver_is_told_what_to_install() {
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let out = dir.path().join("x.png");
+    let output = std::process::Command::new(e2e::mannequin_bin())
+        .args(["render", "--limits", "off", "--size", "32x32", "--out"])
+        .arg(&out)
+        .env("VK_DRIVER_FILES", dir.path().join("no-such-driver.json"))
+        .output()
+        .expect("mannequin runs");
+    let stderr = assert_clean_failure(&output);
+    assert!(
+        stderr.contains("no Vulkan device") && stderr.contains("mesa-vulkan-drivers"),
+        "{stderr}"
+    );
+    assert!(entries(dir.path()).is_empty());
+}
+
+#[test]
+fn a_forced_device_that_is_missing_is_named() {
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let out = dir.path().join("x.png");
+    let stderr = render_fails(&[
+        "--device",
+        "no-such-gpu",
+        "--size",
+        "32x32",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(
+        stderr.contains("no-such-gpu") && stderr.contains("matches none of"),
+        "{stderr}"
+    );
+    assert!(entries(dir.path()).is_empty());
+}

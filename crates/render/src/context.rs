@@ -416,7 +416,14 @@ fn create_instance(
         info = info.push_next(&mut debug_info);
     }
     // SAFETY: valid create info; the names outlive the call.
-    unsafe { entry.create_instance(&info, None) }.vk("vkCreateInstance")
+    unsafe { entry.create_instance(&info, None) }.map_err(|result| match result {
+        // The loader's answer when it finds no driver at all.
+        vk::Result::ERROR_INCOMPATIBLE_DRIVER => RenderError::NoDevice,
+        result => RenderError::Vulkan {
+            call: "vkCreateInstance",
+            result,
+        },
+    })
 }
 
 fn create_messenger(

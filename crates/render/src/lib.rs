@@ -16,7 +16,8 @@
 //! - [`Renderer::new`]`(&ctx, &`[`RendererOptions`]`)` and [`Renderer::record`]`(cmd, &eyes,
 //!   &scene, &views)`: records into the caller's command buffer the drawing of a [`Scene`] into
 //!   an [`EyeTarget`] (1 layer: mono or one eye; 2 layers: left, right — one multiview pass, or
-//!   two passes when the device lacks multiview or `RendererOptions::multiview` is false). One
+//!   two passes when the device lacks multiview or `RendererOptions::multiview` is false; eye
+//!   images are `R8G8B8A8_SRGB` or `B8G8R8A8_SRGB`, written through a UNORM view). One
 //!   view matrix per layer, from [`StereoCamera::view_projection`] /
 //!   [`StereoCamera::eye_matrices`]. Leaves the eye image in `SHADER_READ_ONLY_OPTIMAL`.
 //! - [`Compositor::new`]`(&ctx, format)`, [`Compositor::source`]`(&eyes)` and
