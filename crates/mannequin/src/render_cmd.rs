@@ -164,9 +164,9 @@ impl FromStr for FrameRange {
 pub fn run(args: RenderArgs) -> anyhow::Result<()> {
     let motion = Motion::load(&args.motion, FRAMES_PER_KEY)?;
     let output = args.stereo.output();
-    let jobs = plan(&args)?;
     let stature = motion.body.standing_height();
     let camera = camera(&args, stature)?;
+    let jobs = plan(&args)?;
     let ctx = Context::new(&ContextOptions {
         device: args.device.clone(),
         ..ContextOptions::default()
@@ -197,6 +197,11 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
         progress.inc(1);
     }
     progress.finish_and_clear();
+    // With validation asked for (MANNEQUIN_VALIDATION=1), its errors make the run fail.
+    let errors = ctx.validation_errors();
+    if errors > 0 {
+        bail!("the Vulkan validation layer reported {errors} error(s), logged above");
+    }
     Ok(())
 }
 

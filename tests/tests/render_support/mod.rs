@@ -7,7 +7,7 @@
 
 use std::path::{Path, PathBuf};
 
-use e2e::{mannequin, stderr_of, workspace_root};
+use e2e::{mannequin_bin, stderr_of, workspace_root};
 
 /// Set to `1` to write the current renders as the new reference images.
 pub const UPDATE_ENV: &str = "MANNEQUIN_UPDATE_REFERENCES";
@@ -62,7 +62,12 @@ pub fn render(args: &[&str], out: &Path) {
     all.extend_from_slice(args);
     let out = out.to_string_lossy().into_owned();
     all.extend_from_slice(&["--out", &out]);
-    let output = mannequin(&all);
+    // Always under the validation layer, whose errors fail the run.
+    let output = std::process::Command::new(mannequin_bin())
+        .args(&all)
+        .env("MANNEQUIN_VALIDATION", "1")
+        .output()
+        .unwrap();
     let stderr = stderr_of(&output);
     assert!(
         output.status.success(),
