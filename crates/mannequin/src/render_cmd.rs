@@ -166,7 +166,6 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
     let output = args.stereo.output();
     let stature = motion.body.standing_height();
     let camera = camera(&args, stature)?;
-    let jobs = plan(&args)?;
     let ctx = Context::new(&ContextOptions {
         device: args.device.clone(),
         ..ContextOptions::default()
@@ -181,6 +180,8 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
         },
     )
     .with_context(|| format!("--size {}x{}", args.size.width, args.size.height))?;
+    // Output paths last: a refused size or camera leaves no folder behind.
+    let jobs = plan(&args)?;
     if output != Output::Mono {
         warn_if_uncomfortable(&motion, &camera, &args, jobs.first().map_or(0, |j| j.frame));
     }
