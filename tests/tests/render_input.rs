@@ -39,6 +39,12 @@ fn impossible_sizes_are_refused() {
             "{size}: {stderr}"
         );
     }
+    let folder = dir.path().join("frames");
+    let folder = folder.to_str().unwrap();
+    let odd = render_fails(&[
+        "--size", "101x50", "--stereo", "sbs", "--frames", "0..2", "--out", folder,
+    ]);
+    assert!(odd.contains("even width"), "{odd}");
     let odd = render_fails(&["--size", "101x50", "--stereo", "sbs", "--out", out]);
     assert!(
         odd.contains("101x50") && odd.contains("even width"),
