@@ -47,6 +47,9 @@ pub enum RenderError {
         result: vk::Result,
     },
 
+    #[error("a built-in shader is not valid SPIR-V ({0}); rebuild mannequin")]
+    BadShader(String),
+
     #[error("GPU memory allocation for {what} failed: {source}")]
     Allocation {
         what: &'static str,

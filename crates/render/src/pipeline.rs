@@ -21,12 +21,8 @@ pub(crate) struct ShaderModule<'a> {
 
 impl<'a> ShaderModule<'a> {
     pub(crate) fn new(ctx: &'a Context, bytes: &[u8]) -> Result<ShaderModule<'a>> {
-        let words = ash::util::read_spv(&mut std::io::Cursor::new(bytes)).map_err(|_| {
-            RenderError::Vulkan {
-                call: "reading built-in SPIR-V",
-                result: vk::Result::ERROR_INVALID_SHADER_NV,
-            }
-        })?;
+        let words = ash::util::read_spv(&mut std::io::Cursor::new(bytes))
+            .map_err(|e| RenderError::BadShader(e.to_string()))?;
         let info = vk::ShaderModuleCreateInfo::default().code(&words);
         // SAFETY: valid SPIR-V from the build script.
         let module =
