@@ -348,8 +348,12 @@ unsafe extern "system" fn on_debug_message(
         (message, (user_data as *const ValidationCounter).as_ref())
     };
     if severity.contains(vk::DebugUtilsMessageSeverityFlagsEXT::ERROR) {
-        if let Some(counter) = counter {
-            counter.errors.fetch_add(1, Ordering::SeqCst);
+        // Only the layer's verdicts count; the loader's own complaints (a stray driver file,
+        // say) are logged but are not misuse by this program.
+        if kind.contains(vk::DebugUtilsMessageTypeFlagsEXT::VALIDATION) {
+            if let Some(counter) = counter {
+                counter.errors.fetch_add(1, Ordering::SeqCst);
+            }
         }
         tracing::error!(target: "vulkan", ?kind, "{message}");
     } else {
