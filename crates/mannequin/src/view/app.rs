@@ -332,6 +332,9 @@ impl App {
         if let Some(written) = outcome.screenshot_written {
             self.note_screenshot(written);
         }
+        if let Some(path) = outcome.screenshot_not_taken {
+            self.screenshot_request = Some(path);
+        }
         if outcome.presented.is_none() {
             // Minimised (no area to draw) or just rebuilt: do not spin the CPU meanwhile.
             std::thread::sleep(std::time::Duration::from_millis(5));

@@ -56,6 +56,8 @@ pub struct FrameOutcome {
     pub reports: Vec<RefreshReport>,
     /// A screenshot written during this frame (requested by an earlier one).
     pub screenshot_written: Option<anyhow::Result<PathBuf>>,
+    /// The screenshot asked for when the frame was skipped: ask again with the next one.
+    pub screenshot_not_taken: Option<PathBuf>,
     /// Time spent blocked on the GPU and the display: presentation feedback, the previous
     /// frame's fence, the present call (on a software driver this is the drawing itself).
     pub waited: Duration,
@@ -269,6 +271,7 @@ impl WindowGpu {
             presented: None,
             reports: Vec::new(),
             screenshot_written: None,
+            screenshot_not_taken: None,
             waited: Duration::ZERO,
         };
         let wait_started = Instant::now();
@@ -296,12 +299,13 @@ impl WindowGpu {
             Acquired::NotNow => {
                 self.sync.abandon()?;
                 self.note_recreation();
+                outcome.screenshot_not_taken = request.screenshot;
                 return Ok(outcome);
             }
         };
         self.note_recreation();
         let eye = self.book.next_eye();
-        self.draw(cmd, &image, eye, request.scene, &request, request.new_pair)?;
+        self.draw(cmd, &image, eye, &request)?;
         if let Some(ui) = request.ui.as_deref() {
             self.draw_ui(cmd, &image, ui)?;
         }
@@ -367,9 +371,7 @@ impl WindowGpu {
         cmd: vk::CommandBuffer,
         image: &SwapchainImage,
         eye: Eye,
-        scene: &Scene,
         request: &FrameRequest<'_>,
-        new_pair: bool,
     ) -> anyhow::Result<()> {
         let extent = eye_extent(image.extent, request.mode);
         let layers = eye_layers(request.mode);
@@ -395,7 +397,7 @@ impl WindowGpu {
         let Some(eyes) = self.eyes.as_mut() else {
             anyhow::bail!("the eye images are missing");
         };
-        if new_pair || !eyes.drawn {
+        if request.new_pair || !eyes.drawn {
             let aspect = extent.width as f32 / extent.height as f32;
             let camera = request.camera;
             let views = if layers == 1 {
@@ -409,7 +411,8 @@ impl WindowGpu {
                     vec![left, right]
                 }
             };
-            self.renderer.record(cmd, &eyes.target, scene, &views)?;
+            self.renderer
+                .record(cmd, &eyes.target, request.scene, &views)?;
             eyes.drawn = true;
         }
         let composition = match request.mode {
