@@ -11,12 +11,20 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+// Shared with tests/shader_build.rs, which checks the error reports.
+mod shader_build;
+
 fn main() -> ExitCode {
     let shader_dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../shaders");
     let out_dir = PathBuf::from(std::env::var_os("OUT_DIR").unwrap_or_default());
     println!("cargo::rerun-if-changed={}", shader_dir.display());
-    match compile_all(&shader_dir, &out_dir) {
-        Ok(()) => ExitCode::SUCCESS,
+    match shader_build::compile_all(&shader_dir, &out_dir) {
+        Ok(sources) => {
+            for source in sources {
+                println!("cargo::rerun-if-changed={}", source.display());
+            }
+            ExitCode::SUCCESS
+        }
         Err(message) => {
             for line in message.lines() {
                 println!("cargo::error={line}");
@@ -24,69 +32,4 @@ fn main() -> ExitCode {
             ExitCode::FAILURE
         }
     }
-}
-
-fn compile_all(shader_dir: &Path, out_dir: &Path) -> Result<(), String> {
-    let entries = std::fs::read_dir(shader_dir)
-        .map_err(|e| format!("{}: cannot list shaders: {e}", shader_dir.display()))?;
-    let mut paths: Vec<PathBuf> = entries
-        .filter_map(|entry| entry.ok().map(|entry| entry.path()))
-        .filter(|path| path.extension().is_some_and(|ext| ext == "wgsl"))
-        .collect();
-    paths.sort();
-    for path in paths {
-        println!("cargo::rerun-if-changed={}", path.display());
-        compile(&path, out_dir)?;
-    }
-    Ok(())
-}
-
-fn compile(path: &Path, out_dir: &Path) -> Result<(), String> {
-    let shown = format!(
-        "shaders/{}",
-        path.file_name().unwrap_or_default().to_string_lossy()
-    );
-    let source = std::fs::read_to_string(path).map_err(|e| format!("{shown}: cannot read: {e}"))?;
-    let module = naga::front::wgsl::parse_str(&source).map_err(|error| {
-        let at = error
-            .location(&source)
-            .map(|loc| format!("{shown}:{}:{}", loc.line_number, loc.line_position))
-            .unwrap_or_else(|| shown.clone());
-        format!(
-            "{at}: {error}\n{}",
-            error.emit_to_string_with_path(&source, &shown)
-        )
-    })?;
-    let capabilities = naga::valid::Capabilities::IMMEDIATES | naga::valid::Capabilities::MULTIVIEW;
-    let info = naga::valid::Validator::new(naga::valid::ValidationFlags::all(), capabilities)
-        .validate(&module)
-        .map_err(|error| {
-            let at = error
-                .location(&source)
-                .map(|loc| format!("{shown}:{}:{}", loc.line_number, loc.line_position))
-                .unwrap_or_else(|| shown.clone());
-            format!(
-                "{at}: {}\n{}",
-                error.as_inner(),
-                error.emit_to_string_with_path(&source, &shown)
-            )
-        })?;
-    let options = naga::back::spv::Options {
-        lang_version: (1, 3),
-        flags: naga::back::spv::WriterFlags::LABEL_VARYINGS,
-        ..Default::default()
-    };
-    let stem = path.file_stem().unwrap_or_default().to_string_lossy();
-    for entry in &module.entry_points {
-        let pipeline = naga::back::spv::PipelineOptions {
-            shader_stage: entry.stage,
-            entry_point: entry.name.clone(),
-        };
-        let words = naga::back::spv::write_vec(&module, &info, &options, Some(&pipeline))
-            .map_err(|e| format!("{shown}: entry point `{}`: SPIR-V output: {e}", entry.name))?;
-        let bytes: Vec<u8> = words.iter().flat_map(|word| word.to_le_bytes()).collect();
-        let out = out_dir.join(format!("{stem}.{}.spv", entry.name));
-        std::fs::write(&out, bytes).map_err(|e| format!("{}: cannot write: {e}", out.display()))?;
-    }
-    Ok(())
 }
