@@ -11,7 +11,11 @@ mod view;
 use clap::{Parser, Subcommand};
 
 #[derive(Parser)]
-#[command(name = "mannequin", version, about = "An articulated human in frame-sequential stereo")]
+#[command(
+    name = "mannequin",
+    version,
+    about = "An articulated human in frame-sequential stereo"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
