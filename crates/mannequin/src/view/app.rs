@@ -571,9 +571,14 @@ fn draw_menus(
         name: &profile.name,
         size: &profile.size,
     };
+    let eye_order = if windowed.gpu.eye_stats().timing_source.is_observed() {
+        "observed"
+    } else {
+        "assumed"
+    };
     let context = windowed.egui.egui_ctx().clone();
     let output = context.run_ui(input, |ui| {
-        pending.extend(menus.show(ui, controls, &person))
+        pending.extend(menus.show(ui, controls, &person, eye_order))
     });
     windowed
         .egui

@@ -80,11 +80,14 @@ impl Menus {
     }
 
     /// Draws the menu bar and any open dialog; returns the commands chosen this frame.
+    /// `eye_order` is how the eye on screen is known (`observed` or `assumed`), shown in
+    /// frame-sequential mode.
     pub fn show(
         &mut self,
         ui: &mut egui::Ui,
         controls: &Controls,
         person: &Person<'_>,
+        eye_order: &str,
     ) -> Vec<Command> {
         let mut commands = Vec::new();
         egui::Panel::top("menu bar").show(ui, |ui| {
@@ -99,11 +102,15 @@ impl Menus {
                         commands.push(Command::SizeRestore);
                     }
                 });
+                let mode = controls.effective_mode();
+                let eyes = if mode == StereoMode::FrameSequential {
+                    format!(" · eye order {eye_order}")
+                } else {
+                    String::new()
+                };
                 ui.label(format!(
-                    "{} · {} · {} frames",
-                    person.name,
-                    controls.effective_mode(),
-                    controls.frames
+                    "{} · {mode} · {} frames{eyes}",
+                    person.name, controls.frames
                 ));
             });
         });
