@@ -11,6 +11,7 @@ use animation::{Clip, SeedWalk};
 use anyhow::Context as _;
 use body::{Body, BodySize, Measure, PosedBody, Profile};
 use render::present::{letter, RefreshReport};
+use render::swapchain::PresentMode;
 use render::{DepthRange, Scene, Screen, StereoCamera};
 use winit::application::ApplicationHandler;
 use winit::dpi::PhysicalSize;
@@ -262,6 +263,13 @@ impl App {
     fn warn_about_refresh(&self, gpu: &WindowGpu) {
         if self.controls.effective_mode() != StereoMode::FrameSequential {
             return;
+        }
+        if gpu.present_mode() != PresentMode::Fifo {
+            tracing::warn!(
+                "present mode {} may replace or tear images: frame-sequential stereo needs fifo \
+                 (one image per vertical blank)",
+                gpu.present_mode().name()
+            );
         }
         match gpu.refresh_period() {
             Some(period) if 1.0 / period.as_secs_f64() < MIN_STEREO_REFRESH_HZ => tracing::warn!(
