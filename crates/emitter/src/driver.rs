@@ -265,7 +265,7 @@ impl SimulatedVsync {
 
     fn advance(&mut self) -> VsyncReport {
         let refresh = self.next;
-        let missed = refresh > 0 && self.miss_every.is_some_and(|n| refresh % n == 0);
+        let missed = refresh > 0 && self.miss_every.is_some_and(|n| refresh.is_multiple_of(n));
         if !missed {
             self.eye = self.eye.other();
         }

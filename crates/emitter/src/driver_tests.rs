@@ -256,7 +256,7 @@ fn swap_eyes_sends_the_other_eye() {
 /// The eye of refresh `refresh` from the simulated presenter that misses every `n`-th.
 fn simulated_eye(refresh: u64, miss_every: Option<u64>) -> Eye {
     let presents = refresh - miss_every.map_or(0, |n| refresh / n);
-    if presents % 2 == 0 {
+    if presents.is_multiple_of(2) {
         Left
     } else {
         Right
