@@ -57,10 +57,13 @@ fn one_byte_per_refresh_alternating_with_repeats_at_the_misses() {
         repeats.windows(2).all(|pair| pair[1] > pair[0] + 1),
         "{repeats:?}"
     );
+    // A machine that holds the timing thread up past whole refreshes makes it skip them (never
+    // send late); each skip can add or hide one repeat, so allow one per refresh not sent.
     let expected = bytes.len() / 10;
+    let not_sent = 240usize.saturating_sub(bytes.len());
     assert!(
-        repeats.len().abs_diff(expected) <= 2,
-        "{} repeats, expected {expected}",
+        repeats.len().abs_diff(expected) <= 2 + not_sent,
+        "{} repeats, expected {expected} (refreshes not sent: {not_sent})",
         repeats.len()
     );
     // Ten refreshes apart, but where a held-up machine made the simulated clock skip ahead.
