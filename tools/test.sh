@@ -11,4 +11,4 @@ cargo clippy --workspace --all-targets --locked -- -D warnings
 cargo build --workspace --locked --bins
 # The end-to-end tests run the built binary; windows need a display, Xvfb gives one.
 xvfb-run --auto-servernum --server-args="-screen 0 1920x1080x24" \
-    cargo test --workspace --locked -- --test-threads=2
+    cargo test --workspace --locked --no-fail-fast -- --test-threads=2
