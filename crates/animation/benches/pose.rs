@@ -1,5 +1,6 @@
 //! Pose evaluation: clip sampling + forward kinematics + ground contact, per frame of the seed's
-//! walk, with the posed body's storage reused as the viewer does.
+//! walk, with the posed body's storage reused as the viewer does; and with the drawable
+//! primitives placed too.
 
 use animation::Clip;
 use body::{Body, BodySize, PosedBody};
@@ -29,6 +30,20 @@ fn pose_evaluation(c: &mut Criterion) {
             let pose = clip.sample_frame(black_box(frame), frames_per_second);
             body.pose_into(&pose, &mut posed);
             black_box(posed.base_y)
+        })
+    });
+    // What the renderer also needs each frame: the 29 primitives placed in the world.
+    group.bench_function("sample+kinematics+ground+placement", |b| {
+        let mut posed = PosedBody::default();
+        let mut placed = Vec::with_capacity(body.part_primitives().len());
+        let mut frame = 0;
+        b.iter(|| {
+            frame = (frame + 1) % cycle;
+            let pose = clip.sample_frame(black_box(frame), frames_per_second);
+            body.pose_into(&pose, &mut posed);
+            placed.clear();
+            placed.extend(body.place_primitives(&posed));
+            black_box(placed.len())
         })
     });
     group.finish();

@@ -79,7 +79,11 @@ impl Clip {
     /// count first, so every cycle gives the very same poses.
     pub fn sample_frame(&self, frame: u64, frames_per_second: u32) -> Pose {
         let per_period = f64::from(self.duration()) * f64::from(frames_per_second);
-        if self.repeat == Repeat::Loop && per_period >= 1.0 && per_period.fract() == 0.0 {
+        // Whole-number test by conversion: `fract` is a library call on baseline x86-64.
+        if self.repeat == Repeat::Loop
+            && per_period >= 1.0
+            && per_period == (per_period as u64) as f64
+        {
             let frame = frame % per_period as u64;
             self.interpolate(self.frame_time(frame, frames_per_second))
         } else {

@@ -5,7 +5,7 @@
 //! at the part's origin; the part's box starts where the sphere ends, and the next joint's
 //! sphere touches the box's far end. Measures are the seed's names in [`Measure`].
 
-use crate::pose::{rotation_matrix, Pose};
+use crate::pose::{rotate, Pose};
 use crate::size::{BodySize, Measure as M};
 use crate::skeleton::{Part, PART_COUNT};
 use glam::{Affine3A, Vec3, Vec3A};
@@ -72,14 +72,16 @@ pub struct Body {
     primitives: Vec<PartPrimitive>,
     /// The base's height above the floor when standing with every angle 0.
     standing_base_height: f32,
+    /// Floor to the top of the head when standing with every angle 0.
+    standing_height: f32,
 }
 
-/// The world placement of every part for one pose, grounded.
+/// The world placement of every part for one pose, grounded. The drawable primitives follow
+/// from it with [`Body::place_primitives`].
 #[derive(Clone, Debug, Default)]
 pub struct PosedBody {
     /// Part frames in the world, indexed by [`Part::index`].
     pub parts: [Affine3A; PART_COUNT],
-    pub primitives: Vec<PosedPrimitive>,
     /// The base's vertical displacement from its standing height (the seed's `base_move`).
     pub base_y: f32,
     /// The lowest point of the drawn geometry (0 when grounded).
@@ -105,10 +107,14 @@ impl Body {
             offsets,
             primitives,
             standing_base_height: 0.0,
+            standing_height: 0.0,
         };
-        let mut standing = PosedBody::default();
-        body.pose_into(&Pose::default(), &mut standing);
+        let standing = body.pose(&Pose::default());
         body.standing_base_height = standing.parts[Part::Base.index()].translation.y;
+        body.standing_height = body
+            .place_primitives(&standing)
+            .map(|p| highest_point(p.shape, &p.transform))
+            .fold(f32::MIN, f32::max);
         body
     }
 
@@ -123,13 +129,7 @@ impl Body {
 
     /// Height from the floor to the top of the head when standing straight.
     pub fn standing_height(&self) -> f32 {
-        let mut standing = PosedBody::default();
-        self.pose_into(&Pose::default(), &mut standing);
-        standing
-            .primitives
-            .iter()
-            .map(|p| highest_point(p.shape, &p.transform))
-            .fold(f32::MIN, f32::max)
+        self.standing_height
     }
 
     pub fn pose(&self, pose: &Pose) -> PosedBody {
@@ -138,23 +138,21 @@ impl Body {
         posed
     }
 
-    /// Forward kinematics into `out` (reusing its storage), then ground contact: the base moves
-    /// vertically so the lowest point of the geometry rests on y = 0.
+    /// Forward kinematics into `out`, then ground contact: the base moves vertically so the
+    /// lowest point of the geometry rests on y = 0 (found from the part frames, without placing
+    /// the primitives).
     pub fn pose_into(&self, pose: &Pose, out: &mut PosedBody) {
         for part in Part::TOP_DOWN {
             let i = part.index();
-            let rotation = rotation_matrix(pose.rotations[i]);
             let parent = match part.parent() {
                 Some(parent) => out.parts[parent.index()],
                 None => Affine3A::IDENTITY,
             };
-            let local = Affine3A {
-                matrix3: rotation,
-                translation: self.offsets[i],
+            out.parts[i] = Affine3A {
+                matrix3: rotate(parent.matrix3, pose.rotations[i]),
+                translation: parent.transform_point3a(self.offsets[i]),
             };
-            out.parts[i] = parent * local;
         }
-        // Ground contact from the part frames alone; the primitives are then placed once.
         let (lowest, lowest_index) = self
             .primitives
             .iter()
@@ -165,19 +163,24 @@ impl Body {
         for frame in &mut out.parts {
             frame.translation += lift;
         }
-        out.primitives.clear();
-        out.primitives
-            .extend(self.primitives.iter().map(|p| PosedPrimitive {
-                part: p.part,
-                shape: p.shape,
-                transform: p.placed(&out.parts[p.part.index()]),
-            }));
         out.base_y = out.parts[Part::Base.index()].translation.y - self.standing_base_height;
-        // Measured again on the lowest primitive once placed, not assumed to be 0.
-        out.min_y = out
+        // Measured again on the lowest primitive after the lift, not assumed to be 0.
+        out.min_y = self
             .primitives
             .get(lowest_index)
-            .map_or(0.0, |p| lowest_point(p.shape, &p.transform));
+            .map_or(0.0, |p| p.lowest_y(&out.parts[p.part.index()]));
+    }
+
+    /// The drawable primitives of a posed body in the world: a joint sphere and a box per part.
+    pub fn place_primitives<'a>(
+        &'a self,
+        posed: &'a PosedBody,
+    ) -> impl ExactSizeIterator<Item = PosedPrimitive> + 'a {
+        self.primitives.iter().map(|p| PosedPrimitive {
+            part: p.part,
+            shape: p.shape,
+            transform: p.placed(&posed.parts[p.part.index()]),
+        })
     }
 }
 
@@ -430,7 +433,11 @@ mod tests {
                 Vec3::new(i as f32 * 17.0 - 90.0, i as f32 * 7.0, -(i as f32) * 11.0);
         }
         let posed = body.pose(&pose);
-        for (rest, placed) in body.part_primitives().iter().zip(&posed.primitives) {
+        for (rest, placed) in body
+            .part_primitives()
+            .iter()
+            .zip(body.place_primitives(&posed))
+        {
             let shortcut = rest.lowest_y(&posed.parts[rest.part.index()]);
             let direct = lowest_point(placed.shape, &placed.transform);
             assert!(
@@ -439,9 +446,8 @@ mod tests {
                 rest.part
             );
         }
-        let lowest = posed
-            .primitives
-            .iter()
+        let lowest = body
+            .place_primitives(&posed)
             .map(|p| lowest_point(p.shape, &p.transform))
             .fold(f32::MAX, f32::min);
         assert!(lowest.abs() < 1e-5 && posed.min_y.abs() < 1e-5);

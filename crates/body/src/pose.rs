@@ -37,29 +37,31 @@ impl Pose {
     }
 }
 
-/// The rotation matrix of one part's `[x, y, z]` degrees in the declared order.
-pub(crate) fn rotation_matrix(degrees: Vec3) -> Mat3A {
-    // Most joints of a walk turn about x only; one sine/cosine is much cheaper than three.
+/// `basis` turned by one part's `[x, y, z]` degrees in the declared order: `basis · R`.
+#[inline]
+pub(crate) fn rotate(basis: Mat3A, degrees: Vec3) -> Mat3A {
+    // Most joints of a walk turn about x only: one sine/cosine and two columns to mix are much
+    // cheaper than three of each and a full matrix product.
     if degrees.y == 0.0 && degrees.z == 0.0 {
         if degrees.x == 0.0 {
-            Mat3A::IDENTITY
-        } else {
-            let (sin, cos) = sin_cos_degrees(degrees.x);
-            Mat3A::from_cols(
-                Vec3A::X,
-                Vec3A::new(0.0, cos, sin),
-                Vec3A::new(0.0, -sin, cos),
-            )
+            return basis;
         }
+        let (sin, cos) = sin_cos_degrees(degrees.x);
+        Mat3A::from_cols(
+            basis.x_axis,
+            basis.y_axis * cos + basis.z_axis * sin,
+            basis.z_axis * cos - basis.y_axis * sin,
+        )
     } else {
         let r = degrees * (std::f32::consts::PI / 180.0);
-        Mat3A::from_euler(EulerRot::XYZ, r.x, r.y, r.z)
+        basis * Mat3A::from_euler(EulerRot::XYZ, r.x, r.y, r.z)
     }
 }
 
 /// Sine and cosine of an angle in degrees. The reduction to a quarter turn is exact in degrees,
 /// and the series on [−45°, 45°] are accurate to f32 precision; about 5× faster than the
 /// platform's `sinf` + `cosf`, which dominate forward kinematics otherwise.
+#[inline]
 pub(crate) fn sin_cos_degrees(degrees: f32) -> (f32, f32) {
     // Rounding by truncation: `f32::round` is a library call on baseline x86-64.
     let quarter_turns = (degrees * (1.0 / 90.0) + 0.5f32.copysign(degrees)) as i32;
@@ -110,15 +112,19 @@ mod tests {
         let expected = Mat3A::from_rotation_x(x.to_radians())
             * Mat3A::from_rotation_y(y.to_radians())
             * Mat3A::from_rotation_z(z.to_radians());
-        let got = rotation_matrix(Vec3::new(x, y, z));
+        let got = rotate(Mat3A::IDENTITY, Vec3::new(x, y, z));
+        assert!(rotate(expected, Vec3::new(-25.0, 0.0, 0.0)).abs_diff_eq(
+            expected * Mat3A::from_rotation_x((-25f32).to_radians()),
+            1e-6
+        ));
         assert!(got.abs_diff_eq(expected, 1e-6));
     }
 
     #[test]
     fn positive_x_swings_a_hanging_limb_backward() {
-        let hanging = rotation_matrix(Vec3::new(30.0, 0.0, 0.0)) * glam::Vec3A::NEG_Y;
+        let hanging = rotate(Mat3A::IDENTITY, Vec3::new(30.0, 0.0, 0.0)) * glam::Vec3A::NEG_Y;
         assert!(hanging.z < 0.0 && hanging.y < 0.0);
-        let upward = rotation_matrix(Vec3::new(30.0, 0.0, 0.0)) * glam::Vec3A::Y;
+        let upward = rotate(Mat3A::IDENTITY, Vec3::new(30.0, 0.0, 0.0)) * glam::Vec3A::Y;
         assert!(upward.z > 0.0, "an upward part tilts forward");
     }
 

@@ -191,7 +191,7 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
         motion
             .body
             .pose_into(&motion.pose(job.frame, FRAMES_PER_KEY), &mut posed);
-        let images = renderer.render(&body_scene(&posed, stature), &camera)?;
+        let images = renderer.render(&body_scene(&motion.body, &posed), &camera)?;
         for (image, path) in images.iter().zip(&job.paths) {
             write_png(path, image)?;
         }
@@ -325,7 +325,7 @@ fn camera(args: &RenderArgs, stature: f32) -> anyhow::Result<StereoCamera> {
 /// uncomfortable on a typical monitor.
 fn warn_if_uncomfortable(motion: &Motion, camera: &StereoCamera, args: &RenderArgs, frame: u64) {
     let posed = motion.body.pose(&motion.pose(frame, FRAMES_PER_KEY));
-    let scene = body_scene(&posed, motion.body.standing_height());
+    let scene = body_scene(&motion.body, &posed);
     let aspect = args.size.width as f32 / args.size.height as f32;
     // Side by side, each eye's image fills half the picture, and so half the screen.
     let (aspect, screen) = match args.stereo {

@@ -1,7 +1,7 @@
 //! The program's wiring from a posed body to the renderer's primitives: a colour per part,
 //! a floor and a camera sized to the body. Shared by `mannequin render` and the viewer.
 
-use body::{Part, PosedBody, Side};
+use body::{Body, Part, PosedBody, Side};
 use render::{Floor, Primitive, Scene, Shape, StereoCamera};
 
 /// The seed's default body stands about this tall (model units); the renderer's default
@@ -38,14 +38,14 @@ fn shape(shape: body::Shape) -> Shape {
     }
 }
 
-/// The scene of one posed body standing on a floor sized to a body of `stature`.
-pub fn body_scene(posed: &PosedBody, stature: f32) -> Scene {
+/// The scene of one posed body standing on a floor sized to its stature.
+pub fn body_scene(body: &Body, posed: &PosedBody) -> Scene {
+    let stature = body.standing_height();
     let scale = stature / SEED_STATURE;
     let floor = Floor::default();
     Scene {
-        primitives: posed
-            .primitives
-            .iter()
+        primitives: body
+            .place_primitives(posed)
             .map(|p| {
                 let shape = shape(p.shape);
                 Primitive {
@@ -109,8 +109,8 @@ mod tests {
     fn the_scene_holds_every_primitive_on_a_floor() {
         let body = Body::new(Profile::default().size);
         let posed = body.pose(&animation::Clip::seed_walk().sample(0.5));
-        let scene = body_scene(&posed, body.standing_height());
-        assert_eq!(scene.primitives.len(), posed.primitives.len());
+        let scene = body_scene(&body, &posed);
+        assert_eq!(scene.primitives.len(), body.part_primitives().len());
         assert!(scene.floor.is_some());
     }
 
@@ -120,7 +120,7 @@ mod tests {
         let stature = body.standing_height();
         let clip = animation::Clip::seed_walk();
         for frame in (0..160).step_by(10) {
-            let scene = body_scene(&body.pose(&clip.sample_frame(frame, 20)), stature);
+            let scene = body_scene(&body, &body.pose(&clip.sample_frame(frame, 20)));
             for turn_deg in [0.0, 90.0, 200.0] {
                 let camera = StereoCamera {
                     turn_deg,

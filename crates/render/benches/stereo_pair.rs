@@ -27,9 +27,8 @@ fn walk_scenes() -> Vec<Scene> {
         .map(|frame| {
             let posed = body.pose(&clip.sample_frame(frame, 20));
             Scene {
-                primitives: posed
-                    .primitives
-                    .iter()
+                primitives: body
+                    .place_primitives(&posed)
                     .map(|p| {
                         let shape = match p.shape {
                             body::Shape::Box => Shape::Box,

@@ -303,7 +303,7 @@ impl App {
             self.pairs_shown += 1;
             let pose = self.motion.pose(self.controls.frame, self.controls.frames);
             self.motion.body.pose_into(&pose, &mut self.posed);
-            self.scene = body_scene(&self.posed, self.motion.body.standing_height());
+            self.scene = body_scene(&self.motion.body, &self.posed);
         }
         let camera = self.camera(mode, extent);
         let scene_done = Instant::now();
