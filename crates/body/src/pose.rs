@@ -2,7 +2,7 @@
 
 use crate::limits::JointLimits;
 use crate::skeleton::{Axis, Joint, Part, PART_COUNT};
-use glam::{EulerRot, Mat3A, Vec3, Vec3A};
+use glam::{EulerRot, Mat3A, Vec3};
 
 /// Rotations in degrees, `[x, y, z]` per part, indexed by [`Part::index`].
 ///
