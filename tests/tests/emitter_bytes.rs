@@ -49,14 +49,11 @@ fn one_byte_per_refresh_alternating_with_repeats_at_the_misses() {
     assert!(bytes.iter().all(|b| *b == b'L' || *b == b'R'), "{bytes:?}");
     assert_eq!(bytes[0], b'L');
 
-    // Alternation, except that every 10th refresh repeats the eye; never two repeats in a row.
+    // Alternation, except that every 10th refresh repeats the eye. The exact refresh of each
+    // byte is not on the wire (the framed test checks it exactly), so this checks the pattern.
     let repeats: Vec<usize> = (1..bytes.len())
         .filter(|&i| bytes[i] == bytes[i - 1])
         .collect();
-    assert!(
-        repeats.windows(2).all(|pair| pair[1] > pair[0] + 1),
-        "{repeats:?}"
-    );
     // A machine that holds the timing thread up past whole refreshes makes it skip them (never
     // send late); each skip can add or hide one repeat, so allow one per refresh not sent.
     let expected = bytes.len() / 10;
