@@ -14,7 +14,7 @@ const POSES: [(&str, &str, &str); 2] = [("f0", "0", "0"), ("f50", "50", "30")];
 fn mono_matches_the_references() {
     let dir = tempfile::tempdir().unwrap();
     for (name, frame, turn) in POSES {
-        let out = dir.path().join("mono.png");
+        let out = dir.path().join(format!("mono-{name}.png"));
         render(
             &[
                 "--stereo", "mono", "--size", SIZE, "--frame", frame, "--turn", turn,
@@ -29,7 +29,7 @@ fn mono_matches_the_references() {
 fn a_pair_matches_the_references() {
     let dir = tempfile::tempdir().unwrap();
     for (name, frame, turn) in POSES {
-        let out = dir.path().join("pair.png");
+        let out = dir.path().join(format!("pair-{name}.png"));
         render(
             &[
                 "--stereo", "pair", "--size", SIZE, "--frame", frame, "--turn", turn,
@@ -38,7 +38,7 @@ fn a_pair_matches_the_references() {
         );
         assert!(!out.exists(), "a pair writes two files, not PATH itself");
         for eye in ["left", "right"] {
-            let path = dir.path().join(format!("pair-{eye}.png"));
+            let path = dir.path().join(format!("pair-{name}-{eye}.png"));
             compare_with_reference(&path, &format!("render-pair-{name}-{eye}.png"));
         }
     }
@@ -48,7 +48,7 @@ fn a_pair_matches_the_references() {
 fn the_anaglyph_matches_the_references() {
     let dir = tempfile::tempdir().unwrap();
     for (name, frame, turn) in POSES {
-        let out = dir.path().join("anaglyph.png");
+        let out = dir.path().join(format!("anaglyph-{name}.png"));
         render(
             &[
                 "--stereo", "anaglyph", "--size", SIZE, "--frame", frame, "--turn", turn,

@@ -125,11 +125,11 @@ fn bad_frames_and_cameras_are_refused() {
 }
 
 #[test]
-fn an_existing_file_is_replaced_whole() {
+fn an_existing_file_is_kept_unless_overwrite_replaces_it_whole() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("x.png");
     std::fs::write(&out, "old").unwrap();
-    let output = mannequin(&[
+    let args = [
         "render",
         "--limits",
         "off",
@@ -137,7 +137,11 @@ fn an_existing_file_is_replaced_whole() {
         "40x30",
         "--out",
         out.to_str().unwrap(),
-    ]);
+    ];
+    let stderr = render_fails(&args[3..]);
+    assert!(stderr.contains("already exists"), "{stderr}");
+    assert_eq!(std::fs::read(&out).unwrap(), b"old");
+    let output = mannequin(&[&args[..], &["--overwrite"]].concat());
     assert!(output.status.success());
     let bytes = std::fs::read(&out).unwrap();
     assert_eq!(&bytes[1..4], b"PNG");

@@ -299,8 +299,8 @@ impl Profile {
         out
     }
 
-    /// Writes the profile to `path` atomically (a temporary file beside it, then a rename), so a
-    /// failed save never leaves a half-written profile.
+    /// Writes the profile to a new file at `path`: whole (a temporary file beside it, then linked
+    /// into place) and never over an existing file, which is an error and stays as it was.
     pub fn save(&self, path: &Path) -> Result<(), ProfileError> {
         let write_error = |source| ProfileError::Write {
             path: path.to_path_buf(),
@@ -321,11 +321,14 @@ impl Profile {
             file_name.to_string_lossy(),
             std::process::id()
         ));
-        std::fs::write(&temp, self.to_toml()).map_err(write_error)?;
-        std::fs::rename(&temp, path).map_err(|e| {
+        if let Err(error) = std::fs::write(&temp, self.to_toml()) {
             let _ = std::fs::remove_file(&temp);
-            write_error(e)
-        })
+            return Err(write_error(error));
+        }
+        // A hard link fails if `path` exists, where a rename would replace it.
+        let linked = std::fs::hard_link(&temp, path);
+        let _ = std::fs::remove_file(&temp);
+        linked.map_err(write_error)
     }
 }
 
@@ -384,6 +387,16 @@ mod tests {
         profile.limits.get_mut(Joint::LKnee).clamped = true;
         profile.save(&path).unwrap();
         assert_eq!(Profile::load(&path).unwrap(), profile);
+        let error = Profile::default().save(&path).unwrap_err().to_string();
+        assert!(
+            error.contains("me.toml") && error.contains("exists"),
+            "{error}"
+        );
+        assert_eq!(
+            Profile::load(&path).unwrap(),
+            profile,
+            "the first profile is kept"
+        );
         assert_eq!(
             std::fs::read_dir(dir.path()).unwrap().count(),
             1,

@@ -4,6 +4,7 @@ mod animate_cmd;
 mod body_cmd;
 mod emitter_cmd;
 mod motion;
+mod output;
 mod render_cmd;
 mod scene;
 mod view;

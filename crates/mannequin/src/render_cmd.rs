@@ -1,6 +1,6 @@
 //! `mannequin render`: frames of the animated body to PNG, headless, mono or stereo.
 
-use std::io::{IsTerminal, Write};
+use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::str::FromStr;
 
@@ -12,6 +12,7 @@ use render::{
 };
 
 use crate::motion::{Motion, MotionArgs};
+use crate::output::{encode_png, write_file, Existing};
 use crate::scene::{body_scene, default_camera};
 
 /// Frames per key interval (per clip second), the seed's FRAMES default.
@@ -70,6 +71,9 @@ pub struct RenderArgs {
     /// Draw the two eyes in two passes even where multiview is available.
     #[arg(long)]
     pub two_passes: bool,
+    /// Replace PNGs that already exist (by default an existing file is an error and is kept).
+    #[arg(long)]
+    pub overwrite: bool,
 }
 
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -185,6 +189,11 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
     if output != Output::Mono {
         warn_if_uncomfortable(&motion, &camera, &args, jobs.first().map_or(0, |j| j.frame));
     }
+    let existing = if args.overwrite {
+        Existing::Replace
+    } else {
+        Existing::Keep
+    };
     let progress = progress_bar(jobs.len() as u64);
     let mut posed = PosedBody::default();
     for job in &jobs {
@@ -193,7 +202,7 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
             .pose_into(&motion.pose(job.frame, FRAMES_PER_KEY), &mut posed);
         let images = renderer.render(&body_scene(&motion.body, &posed), &camera)?;
         for (image, path) in images.iter().zip(&job.paths) {
-            write_png(path, image)?;
+            write_png(path, image, existing)?;
         }
         progress.inc(1);
     }
@@ -364,43 +373,9 @@ fn progress_bar(frames: u64) -> indicatif::ProgressBar {
     }
 }
 
-/// Writes a PNG through a temporary file in the same folder, renamed into place when
-/// complete: a failure never leaves a half-written file or clobbers the old one.
-fn write_png(path: &Path, image: &RgbaImage) -> anyhow::Result<()> {
-    let folder = parent_of(path);
-    let failed = || format!("writing {}", path.display());
-    let mut file = tempfile::Builder::new()
-        .prefix(".mannequin-")
-        .suffix(".png.tmp")
-        .tempfile_in(folder)
-        .with_context(failed)?;
-    {
-        let mut encoder = png::Encoder::new(
-            std::io::BufWriter::new(file.as_file_mut()),
-            image.width,
-            image.height,
-        );
-        encoder.set_color(png::ColorType::Rgba);
-        encoder.set_depth(png::BitDepth::Eight);
-        encoder.set_source_srgb(png::SrgbRenderingIntent::Perceptual);
-        let mut writer = encoder.write_header().with_context(failed)?;
-        writer
-            .write_image_data(&image.pixels)
-            .with_context(failed)?;
-        writer.finish().with_context(failed)?;
-    }
-    file.as_file_mut().flush().with_context(failed)?;
-    // Temporary files are private (0600); the picture gets a normal file's permissions.
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::PermissionsExt;
-        std::fs::set_permissions(file.path(), std::fs::Permissions::from_mode(0o644))
-            .with_context(failed)?;
-    }
-    file.persist(path)
-        .map_err(|e| e.error)
-        .with_context(failed)?;
-    Ok(())
+fn write_png(path: &Path, image: &RgbaImage, existing: Existing) -> anyhow::Result<()> {
+    let bytes = encode_png(image.width, image.height, &image.pixels)?;
+    write_file(path, &bytes, existing)
 }
 
 #[cfg(test)]

@@ -27,9 +27,10 @@ use super::gpu::{FrameRequest, UiFrame, WindowGpu};
 use super::menu::{shortcut, Menus, Person, Shortcut};
 use super::publish::Publisher;
 use super::script::Script;
-use super::stats::{write_atomically, CpuTimes, FramePhases, RunFacts, ScriptError, Stats};
+use super::stats::{CpuTimes, FramePhases, RunFacts, ScriptError, Stats};
 use super::ViewArgs;
 use crate::motion::Motion;
+use crate::output::{write_file, Existing};
 use crate::scene::{body_scene, default_camera};
 
 /// Below this, frame-sequential stereo flickers (60 Hz per eye is the floor).
@@ -670,8 +671,8 @@ fn spawn_refresh_log(
             });
             writeln!(text, "{line}")?;
         }
-        write_atomically(&path, &text)
-            .with_context(|| format!("writing the refresh log {}", path.display()))
+        write_file(&path, &text, Existing::Replace)
+            .with_context(|| format!("the refresh log {}", path.display()))
     })
 }
 

@@ -22,7 +22,7 @@ use render::{
 use winit::window::Window;
 
 use super::command::StereoMode;
-use super::stats::write_atomically;
+use crate::output::{encode_png, write_file, Existing};
 
 /// The eye images' format: the renderer's default, linear light stored as sRGB.
 const EYE_FORMAT: vk::Format = vk::Format::R8G8B8A8_SRGB;
@@ -524,15 +524,7 @@ fn is_srgb(format: vk::Format) -> bool {
 }
 
 fn write_png(shot: &Screenshot, path: &std::path::Path) -> anyhow::Result<()> {
-    let pixels = shot.rgba()?;
     let extent = shot.extent();
-    let mut bytes = Vec::new();
-    {
-        let mut encoder = png::Encoder::new(&mut bytes, extent.width, extent.height);
-        encoder.set_color(png::ColorType::Rgba);
-        encoder.set_depth(png::BitDepth::Eight);
-        let mut writer = encoder.write_header()?;
-        writer.write_image_data(&pixels)?;
-    }
-    write_atomically(path, &bytes).with_context(|| format!("writing {}", path.display()))
+    let bytes = encode_png(extent.width, extent.height, &shot.rgba()?)?;
+    write_file(path, &bytes, Existing::Keep)
 }

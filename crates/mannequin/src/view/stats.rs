@@ -191,31 +191,9 @@ impl Stats {
     /// Writes the JSON beside `path` first, then renames it into place.
     pub fn write(&self, path: &Path) -> anyhow::Result<()> {
         let json = serde_json::to_string_pretty(self).context("encoding the stats")?;
-        write_atomically(path, json.as_bytes())
+        crate::output::write_file(path, json.as_bytes(), crate::output::Existing::Replace)
             .with_context(|| format!("writing the stats to {}", path.display()))
     }
-}
-
-/// Writes a file through a temporary file in the same directory, so a failure never leaves a
-/// half-written file behind.
-pub fn write_atomically(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
-    let dir = path
-        .parent()
-        .filter(|d| !d.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let name = path
-        .file_name()
-        .ok_or_else(|| std::io::Error::new(std::io::ErrorKind::InvalidInput, "not a file name"))?;
-    let temp = dir.join(format!(
-        ".{}.{}.tmp",
-        name.to_string_lossy(),
-        std::process::id()
-    ));
-    std::fs::write(&temp, bytes)
-        .and_then(|()| std::fs::rename(&temp, path))
-        .inspect_err(|_| {
-            let _ = std::fs::remove_file(&temp);
-        })
 }
 
 #[cfg(test)]
@@ -270,16 +248,5 @@ mod tests {
         assert_eq!(json["cpu_per_present"]["mean_menus_us"], 160.0);
         assert_eq!(json["eye_sequence"].as_str().map(str::len), Some(64));
         assert_eq!(json["body_measures"]["torso_height"], 0.8);
-    }
-
-    #[test]
-    fn atomic_write_replaces_the_file_whole() {
-        let dir = tempfile::tempdir().unwrap();
-        let path = dir.path().join("stats.json");
-        std::fs::write(&path, "old").unwrap();
-        write_atomically(&path, b"new").unwrap();
-        assert_eq!(std::fs::read_to_string(&path).unwrap(), "new");
-        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
-        assert!(write_atomically(&dir.path().join("missing/x.json"), b"x").is_err());
     }
 }
