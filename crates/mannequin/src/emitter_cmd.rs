@@ -18,7 +18,7 @@ pub enum EmitterCommand {
     Run(RunArgs),
 }
 
-#[derive(Clone, Copy, clap::ValueEnum)]
+#[derive(Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 enum ProtocolName {
     /// Modem-control glasses: DTR/RTS are the shutter signal (MEKA convention by default).
     Lines,
@@ -130,20 +130,34 @@ fn list() -> Result<()> {
 }
 
 fn protocol(args: &RunArgs) -> Result<Protocol> {
-    let given = |present: bool, flag: &str, owner: &str| -> Result<()> {
-        if present {
-            bail!("{flag} applies to --protocol {owner} only");
+    // Each protocol's own flags, refused with any other protocol.
+    let owned_flags = [
+        (
+            ProtocolName::Lines,
+            args.lines_left.is_some() || args.lines_right.is_some() || args.lines_idle.is_some(),
+            "--lines-left/--lines-right/--lines-idle",
+            "lines",
+        ),
+        (
+            ProtocolName::Vesa,
+            args.vesa_line.is_some() || args.vesa_left.is_some(),
+            "--vesa-line/--vesa-left",
+            "vesa",
+        ),
+        (
+            ProtocolName::Bytes,
+            args.left_byte.is_some() || args.right_byte.is_some(),
+            "--left-byte/--right-byte",
+            "bytes",
+        ),
+    ];
+    for (owner, present, flags, owner_name) in owned_flags {
+        if present && owner != args.protocol {
+            bail!("{flags} applies to --protocol {owner_name} only");
         }
-        Ok(())
-    };
-    let lines_flags =
-        args.lines_left.is_some() || args.lines_right.is_some() || args.lines_idle.is_some();
-    let vesa_flags = args.vesa_line.is_some() || args.vesa_left.is_some();
-    let byte_flags = args.left_byte.is_some() || args.right_byte.is_some();
+    }
     Ok(match args.protocol {
         ProtocolName::Lines => {
-            given(vesa_flags, "--vesa-line/--vesa-left", "vesa")?;
-            given(byte_flags, "--left-byte/--right-byte", "bytes")?;
             let meka = LinesProtocol::default();
             Protocol::Lines(LinesProtocol {
                 left: args.lines_left.unwrap_or(meka.left),
@@ -152,12 +166,6 @@ fn protocol(args: &RunArgs) -> Result<Protocol> {
             })
         }
         ProtocolName::Vesa => {
-            given(
-                lines_flags,
-                "--lines-left/--lines-right/--lines-idle",
-                "lines",
-            )?;
-            given(byte_flags, "--left-byte/--right-byte", "bytes")?;
             let vesa = VesaProtocol::default();
             Protocol::Vesa(VesaProtocol {
                 line: args.vesa_line.unwrap_or(vesa.line),
@@ -167,28 +175,13 @@ fn protocol(args: &RunArgs) -> Result<Protocol> {
             })
         }
         ProtocolName::Bytes => {
-            given(
-                lines_flags,
-                "--lines-left/--lines-right/--lines-idle",
-                "lines",
-            )?;
-            given(vesa_flags, "--vesa-line/--vesa-left", "vesa")?;
             let bytes = BytesProtocol::default();
             Protocol::Bytes(BytesProtocol {
                 left: args.left_byte.unwrap_or(bytes.left),
                 right: args.right_byte.unwrap_or(bytes.right),
             })
         }
-        ProtocolName::Framed => {
-            given(
-                lines_flags,
-                "--lines-left/--lines-right/--lines-idle",
-                "lines",
-            )?;
-            given(vesa_flags, "--vesa-line/--vesa-left", "vesa")?;
-            given(byte_flags, "--left-byte/--right-byte", "bytes")?;
-            Protocol::Framed
-        }
+        ProtocolName::Framed => Protocol::Framed,
     })
 }
 
