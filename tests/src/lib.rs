@@ -15,6 +15,26 @@ pub fn legacy_fixture(name: &str) -> PathBuf {
     workspace_root().join("tests/fixtures/legacy").join(name)
 }
 
+/// A file under the shared real fixtures (other people's data, never copied into the project):
+/// the folder named by `MANNEQUIN_FIXTURES`, by default `<workspace>/../shared/fixtures`. When
+/// the file is not there this says so loudly on stderr and returns `None`, so the test that
+/// needs it returns while every other test runs.
+pub fn fixture(relative: &str) -> Option<PathBuf> {
+    let folder = std::env::var_os("MANNEQUIN_FIXTURES")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| workspace_root().join("../shared/fixtures"));
+    let path = folder.join(relative);
+    if path.is_file() {
+        Some(path)
+    } else {
+        eprintln!(
+            "FIXTURE MISSING: {} (set MANNEQUIN_FIXTURES)",
+            path.display()
+        );
+        None
+    }
+}
+
 /// The `mannequin` binary, built once per test process so it is never stale.
 pub fn mannequin_bin() -> &'static Path {
     static BIN: OnceLock<PathBuf> = OnceLock::new();

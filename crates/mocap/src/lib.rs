@@ -6,6 +6,6 @@
 pub mod bvh;
 
 pub use bvh::{
-    read, read_file, Axis, Bvh, Channel, Joint, ModelError, Position, Problem, ReadError, Skeleton,
-    Transform, WorldPose, MAX_DEPTH,
+    read, read_file, Axis, Bvh, Channel, Found, Joint, ModelError, Position, Problem, ReadError,
+    Skeleton, Transform, WorldPose, MAX_DEPTH,
 };

@@ -10,5 +10,5 @@ mod write;
 
 pub use kinematics::{Transform, WorldPose};
 pub use model::{Axis, Bvh, Channel, Joint, ModelError, Skeleton, MAX_DEPTH};
-pub use read::{read, read_file, Problem, ReadError};
+pub use read::{read, read_file, Found, Problem, ReadError};
 pub use scan::Position;
