@@ -1,0 +1,27 @@
+//! Swing comparison, the alignment core: generic over plain numbers (frames × dimensions, such as
+//! joint angles over time), no drawing.
+//!
+//! - [`distance`]: exact dependent DTW distance, as dtaidistance's `dtw_ndim.distance` (same
+//!   cost, result and `window` semantics), optionally derivative DTW; fast, a few rows of memory.
+//! - [`align`]: the warping path, piecewise between matched [`Anchor`]s (swing events) so that
+//!   phases line up; its [`FrameMap`] maps trainee frames to expert frames and back.
+//! - [`deviations`]: per dimension, RMS and maximum difference after alignment, and where.
+//!
+//! The trainee is always the first series (rows of the DTW matrix, first of each path pair) and
+//! the expert the second.
+
+mod band;
+mod deviation;
+mod dtw;
+mod error;
+mod frame_map;
+mod kernel;
+mod piecewise;
+mod series;
+
+pub use deviation::{deviations, Deviation, Difference};
+pub use dtw::{distance, DtwOptions, WarpingPath};
+pub use error::{AlignError, Side};
+pub use frame_map::FrameMap;
+pub use piecewise::{align, Alignment, Anchor};
+pub use series::Series;
