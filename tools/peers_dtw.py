@@ -8,6 +8,7 @@ import json
 import pathlib
 import subprocess
 import sys
+import time
 import timeit
 
 import numpy as np
@@ -24,12 +25,18 @@ def load(data, name, shapes):
 
 
 def peer_time(s1, s2, window, samples):
+    """Distance, then (min, median) ms per call by the wall clock and by this thread's CPU time."""
     call = lambda: dtw_ndim.distance(s1, s2, window=window, use_c=True)
     distance = call()
     single = timeit.timeit(call, number=1)
     batch = max(1, int(np.ceil(0.020 / single)))
-    per_call = sorted(t * 1e3 / batch for t in timeit.repeat(call, number=batch, repeat=samples))
-    return distance, per_call[0], per_call[len(per_call) // 2]
+    wall, cpu = [], []
+    for _ in range(samples):
+        wall.append(timeit.timeit(call, number=batch) * 1e3 / batch)
+        cpu.append(timeit.timeit(call, number=batch, timer=time.thread_time) * 1e3 / batch)
+    wall.sort()
+    cpu.sort()
+    return distance, (wall[0], wall[len(wall) // 2]), (cpu[0], cpu[len(cpu) // 2])
 
 
 def main():
@@ -50,21 +57,25 @@ def main():
         for line in out.splitlines():
             ours = json.loads(line)
             s1, s2 = series[ours["first"]], series[ours["second"]]
-            theirs, peer_min, peer_median = peer_time(s1, s2, ours["window"], args.samples)
+            theirs, wall, cpu = peer_time(s1, s2, ours["window"], args.samples)
             relative = abs(ours["distance"] - theirs) / abs(theirs)
             if relative > TOLERANCE:
                 failures += 1
-            rows.append((round_, ours, theirs, relative, peer_min, peer_median))
+            rows.append((round_, ours, theirs, relative, wall, cpu))
     print()
-    print("| round | series | window | ours ms (median, min) | dtaidistance ms (median, min) | "
-          "ratio (median) | distance | relative difference |")
-    print("|---|---|---|---|---|---|---|---|")
-    for round_, ours, theirs, relative, peer_min, peer_median in rows:
+    print("Milliseconds per call, median (min); ratio = dtaidistance / ours, of the medians.")
+    print()
+    print("| round | series | window | ours, wall | dtaidistance, wall | ratio | ours, CPU | "
+          "dtaidistance, CPU | ratio | distance | relative difference |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    for round_, ours, theirs, relative, wall, cpu in rows:
         window = "none" if ours["window"] is None else ours["window"]
         pair = f'{ours["first"]} × {ours["second"]} ({len(series[ours["first"]])}×{len(series[ours["second"]])})'
-        ratio = peer_median / ours["ms_median"]
-        print(f'| {round_} | {pair} | {window} | {ours["ms_median"]:.3f}, {ours["ms_min"]:.3f} | '
-              f'{peer_median:.3f}, {peer_min:.3f} | {ratio:.2f}× | {theirs:.9g} | {relative:.1e} |')
+        print(f'| {round_} | {pair} | {window} '
+              f'| {ours["ms_median"]:.2f} ({ours["ms_min"]:.2f}) | {wall[1]:.2f} ({wall[0]:.2f}) '
+              f'| {wall[1] / ours["ms_median"]:.1f}× '
+              f'| {ours["cpu_ms_median"]:.2f} ({ours["cpu_ms_min"]:.2f}) | {cpu[1]:.2f} ({cpu[0]:.2f}) '
+              f'| {cpu[1] / ours["cpu_ms_median"]:.1f}× | {theirs:.9g} | {relative:.1e} |')
     if failures:
         print(f"{failures} distance(s) differ from dtaidistance by more than {TOLERANCE:g} relative",
               file=sys.stderr)

@@ -79,7 +79,12 @@ mod tests {
 
     #[test]
     fn widest_span_bounds_every_block_of_rows() {
-        for (rows, cols, window) in [(9, 4, Some(2)), (4, 9, Some(3)), (7, 7, None), (6, 6, Some(1))] {
+        for (rows, cols, window) in [
+            (9, 4, Some(2)),
+            (4, 9, Some(3)),
+            (7, 7, None),
+            (6, 6, Some(1)),
+        ] {
             let band = Band::new(rows, cols, window);
             for block in 1..=4 {
                 for first in 0..rows {

@@ -51,7 +51,7 @@ impl WarpingPath {
 pub fn distance(trainee: Series, expert: Series, options: DtwOptions) -> Result<f64, AlignError> {
     let band = check(trainee, expert, options)?;
     let (t, e) = inputs(trainee, expert, options.derivative);
-    finite(accumulate(&t, &e, trainee.dims(), band, |_, _| {}).sqrt())
+    finite(accumulate(&t, &e, trainee.dims(), band, None).sqrt())
 }
 
 /// The best path within `band` of `trainee` (rows × dims) against `expert` (cols × dims). Memory of the whole band, to trace the path back; on ties the path steps
@@ -63,13 +63,16 @@ pub(crate) fn path_within(
     band: Band,
 ) -> Vec<(usize, usize)> {
     let mut matrix = BandMatrix::new(band);
-    accumulate(trainee, expert, dims, band, |row, values| {
-        matrix.row_mut(row).copy_from_slice(values);
-    });
+    let mut keep = |row: usize, values: &[f64]| matrix.row_mut(row).copy_from_slice(values);
+    accumulate(trainee, expert, dims, band, Some(&mut keep));
     matrix.trace_back()
 }
 
-pub(crate) fn check(trainee: Series, expert: Series, options: DtwOptions) -> Result<Band, AlignError> {
+pub(crate) fn check(
+    trainee: Series,
+    expert: Series,
+    options: DtwOptions,
+) -> Result<Band, AlignError> {
     if trainee.dims() != expert.dims() {
         return Err(AlignError::DimensionMismatch {
             trainee: trainee.dims(),
@@ -151,9 +154,21 @@ impl BandMatrix {
         let (mut i, mut j) = (self.band.rows() - 1, self.band.cols() - 1);
         let mut pairs = vec![(i, j)];
         while (i, j) != (0, 0) {
-            let diagonal = if i > 0 && j > 0 { self.get(i - 1, j - 1) } else { f64::INFINITY };
-            let up = if i > 0 { self.get(i - 1, j) } else { f64::INFINITY };
-            let left = if j > 0 { self.get(i, j - 1) } else { f64::INFINITY };
+            let diagonal = if i > 0 && j > 0 {
+                self.get(i - 1, j - 1)
+            } else {
+                f64::INFINITY
+            };
+            let up = if i > 0 {
+                self.get(i - 1, j)
+            } else {
+                f64::INFINITY
+            };
+            let left = if j > 0 {
+                self.get(i, j - 1)
+            } else {
+                f64::INFINITY
+            };
             if diagonal <= up && diagonal <= left && i > 0 && j > 0 {
                 (i, j) = (i - 1, j - 1);
             } else if (up <= left && i > 0) || j == 0 {

@@ -27,7 +27,11 @@ pub enum AlignError {
     #[error("{values} values do not make whole frames of {dims} dimensions")]
     Ragged { values: usize, dims: usize },
     #[error("frame {frame}, dimension {dim}: {value} is not a finite number")]
-    NotFinite { frame: usize, dim: usize, value: f64 },
+    NotFinite {
+        frame: usize,
+        dim: usize,
+        value: f64,
+    },
     #[error("the {0} series has no frames")]
     Empty(Side),
     #[error("the trainee has {trainee} dimensions per frame and the expert {expert}")]

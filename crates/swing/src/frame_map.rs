@@ -89,7 +89,11 @@ fn smooth_map(
         low[s] = low[s].min(t);
         high[s] = high[s].max(t);
     }
-    let mut value: Vec<f64> = low.iter().zip(&high).map(|(&l, &h)| (l + h) as f64 / 2.0).collect();
+    let mut value: Vec<f64> = low
+        .iter()
+        .zip(&high)
+        .map(|(&l, &h)| (l + h) as f64 / 2.0)
+        .collect();
     let mut anchored = vec![(0.0, 0usize); sources];
     for (s, t) in anchors {
         anchored[s].0 += t as f64;
@@ -104,11 +108,19 @@ fn smooth_map(
     // The segment of each frame: the anchored frames (or the ends) before and after it.
     let mut segment_start = vec![0; sources];
     for s in 1..sources {
-        segment_start[s] = if fixed[s - 1] { s - 1 } else { segment_start[s - 1] };
+        segment_start[s] = if fixed[s - 1] {
+            s - 1
+        } else {
+            segment_start[s - 1]
+        };
     }
     let mut segment_end = vec![sources - 1; sources];
     for s in (0..sources - 1).rev() {
-        segment_end[s] = if fixed[s + 1] { s + 1 } else { segment_end[s + 1] };
+        segment_end[s] = if fixed[s + 1] {
+            s + 1
+        } else {
+            segment_end[s + 1]
+        };
     }
     let mut map = Vec::with_capacity(sources);
     let mut floor = 0.0f64;
@@ -120,7 +132,11 @@ fn smooth_map(
             let first = s.saturating_sub(HALF_WINDOW).max(start);
             let last = (s + HALF_WINDOW).min(end);
             let lowest = if fixed[start] { value[start] } else { 0.0 };
-            let highest = if fixed[end] { value[end] } else { (targets - 1) as f64 };
+            let highest = if fixed[end] {
+                value[end]
+            } else {
+                (targets - 1) as f64
+            };
             line_at(&value[first..=last], first, s).clamp(lowest, highest)
         };
         floor = floor.max(here);
@@ -175,7 +191,10 @@ mod tests {
         for i in 4..36 {
             let expected = (i as f64 - 0.5) / 2.0;
             let error = (map.expert_frame(i as f64) - expected).abs();
-            assert!((error - 0.25 / 7.0).abs() < 1e-9, "frame {i}: off by {error}");
+            assert!(
+                (error - 0.25 / 7.0).abs() < 1e-9,
+                "frame {i}: off by {error}"
+            );
         }
         // The other way, each expert frame matches two trainee frames, their mean.
         for j in 2..18 {
@@ -189,7 +208,10 @@ mod tests {
         let mut pairs: Vec<_> = (0..5).map(|i| (i, i)).collect();
         pairs.extend((5..10).map(|i| (i, 5)));
         pairs.extend((10..20).map(|i| (i, i - 4)));
-        let anchors = [Anchor { trainee: 7, expert: 5 }];
+        let anchors = [Anchor {
+            trainee: 7,
+            expert: 5,
+        }];
         let map = FrameMap::new(&path(&pairs), &anchors);
         assert_eq!(map.expert_frame(7.0), 5.0);
         assert_eq!(map.trainee_frame(5.0), 7.0);

@@ -53,7 +53,10 @@ pub fn align(
     check_anchors(trainee.len(), expert.len(), anchors)?;
     let (t, e) = inputs(trainee, expert, options.derivative);
     let dims = trainee.dims();
-    let mut corners = vec![Anchor { trainee: 0, expert: 0 }];
+    let mut corners = vec![Anchor {
+        trainee: 0,
+        expert: 0,
+    }];
     corners.extend_from_slice(anchors);
     corners.push(Anchor {
         trainee: trainee.len() - 1,
@@ -65,9 +68,18 @@ pub fn align(
         let (from, to) = (segment[0], segment[1]);
         let rows = &t[from.trainee * dims..(to.trainee + 1) * dims];
         let cols = &e[from.expert * dims..(to.expert + 1) * dims];
-        let band = Band::new(to.trainee - from.trainee + 1, to.expert - from.expert + 1, options.window);
+        let band = Band::new(
+            to.trainee - from.trainee + 1,
+            to.expert - from.expert + 1,
+            options.window,
+        );
         let segment_pairs = path_within(rows, cols, dims, band);
-        pairs.extend(segment_pairs.iter().skip(1).map(|&(i, j)| (i + from.trainee, j + from.expert)));
+        pairs.extend(
+            segment_pairs
+                .iter()
+                .skip(1)
+                .map(|&(i, j)| (i + from.trainee, j + from.expert)),
+        );
     }
     let total: f64 = pairs
         .iter()
@@ -80,8 +92,15 @@ pub fn align(
     })
 }
 
-fn check_anchors(trainee_frames: usize, expert_frames: usize, anchors: &[Anchor]) -> Result<(), AlignError> {
-    let mut before = Anchor { trainee: 0, expert: 0 };
+fn check_anchors(
+    trainee_frames: usize,
+    expert_frames: usize,
+    anchors: &[Anchor],
+) -> Result<(), AlignError> {
+    let mut before = Anchor {
+        trainee: 0,
+        expert: 0,
+    };
     for (index, &anchor) in anchors.iter().enumerate() {
         if anchor.trainee >= trainee_frames || anchor.expert >= expert_frames {
             return Err(AlignError::AnchorOutOfRange {

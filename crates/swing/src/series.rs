@@ -15,7 +15,7 @@ impl<'a> Series<'a> {
         if dims == 0 {
             return Err(AlignError::NoDimensions);
         }
-        if values.len() % dims != 0 {
+        if !values.len().is_multiple_of(dims) {
             return Err(AlignError::Ragged {
                 values: values.len(),
                 dims,
@@ -52,14 +52,6 @@ impl<'a> Series<'a> {
         &self.values[frame * self.dims..(frame + 1) * self.dims]
     }
 
-    /// Frames `first..=last` (already checked, so no new check).
-    pub(crate) fn frames(&self, first: usize, last: usize) -> Series<'a> {
-        Series {
-            values: &self.values[first * self.dims..(last + 1) * self.dims],
-            dims: self.dims,
-        }
-    }
-
     /// Keogh & Pazzani's derivative estimate per dimension, `((q[i] − q[i−1]) + (q[i+1] − q[i−1]) / 2) / 2`
     /// at interior frames, the end frames taking their neighbour's estimate; a 2-frame series has
     /// the one difference at both frames, a 1-frame series no slope (0).
@@ -77,7 +69,8 @@ impl<'a> Series<'a> {
             }
             _ => {
                 for i in 1..n - 1 {
-                    let (before, here, after) = (self.frame(i - 1), self.frame(i), self.frame(i + 1));
+                    let (before, here, after) =
+                        (self.frame(i - 1), self.frame(i), self.frame(i + 1));
                     for d in 0..dims {
                         out[i * dims + d] =
                             ((here[d] - before[d]) + (after[d] - before[d]) / 2.0) / 2.0;
@@ -109,7 +102,11 @@ mod tests {
         ));
         assert!(matches!(
             Series::new(&[f64::INFINITY], 1),
-            Err(AlignError::NotFinite { frame: 0, dim: 0, .. })
+            Err(AlignError::NotFinite {
+                frame: 0,
+                dim: 0,
+                ..
+            })
         ));
         let empty = Series::new(&[], 3).expect("an empty series is a series");
         assert_eq!((empty.len(), empty.is_empty()), (0, true));
