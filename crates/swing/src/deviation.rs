@@ -24,6 +24,8 @@ impl Difference {
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Deviation {
+    /// Mean (signed: trainee minus expert) over the trainee's frames: a constant offset.
+    pub mean: f64,
     /// Root mean square over the trainee's frames.
     pub rms: f64,
     /// Largest absolute difference.
@@ -59,6 +61,7 @@ pub fn deviations(
         }
     }
     let dims = trainee.dims();
+    let mut sums = vec![0.0; dims];
     let mut squares = vec![0.0; dims];
     let mut worst = vec![(0.0f64, 0usize); dims];
     let last = expert.len() - 1;
@@ -70,6 +73,7 @@ pub fn deviations(
         for (d, &x) in trainee.frame(i).iter().enumerate() {
             let matched = e0[d] + t * difference.between(e1[d], e0[d]);
             let dev = difference.between(x, matched);
+            sums[d] += dev;
             squares[d] += dev * dev;
             if dev.abs() > worst[d].0 {
                 worst[d] = (dev.abs(), i);
@@ -77,13 +81,12 @@ pub fn deviations(
         }
     }
     let frames = trainee.len() as f64;
-    Ok(squares
-        .iter()
-        .zip(&worst)
-        .map(|(&sq, &(max, at))| Deviation {
-            rms: (sq / frames).sqrt(),
-            max,
-            max_at_trainee_frame: at,
+    Ok((0..dims)
+        .map(|d| Deviation {
+            mean: sums[d] / frames,
+            rms: (squares[d] / frames).sqrt(),
+            max: worst[d].0,
+            max_at_trainee_frame: worst[d].1,
         })
         .collect())
 }

@@ -5,7 +5,8 @@
 //!   cost, result and `window` semantics), optionally derivative DTW; fast, a few rows of memory.
 //! - [`align`]: the warping path, piecewise between matched [`Anchor`]s (swing events) so that
 //!   phases line up; its [`FrameMap`] maps trainee frames to expert frames and back.
-//! - [`deviations`]: per dimension, RMS and maximum difference after alignment, and where.
+//!   [`align_ignoring_offsets`] keeps constant per-dimension offsets from steering the path.
+//! - [`deviations`]: per dimension, mean, RMS and maximum difference after alignment, and where.
 //!
 //! The trainee is always the first series (rows of the DTW matrix, first of each path pair) and
 //! the expert the second.
@@ -23,5 +24,5 @@ pub use deviation::{deviations, Deviation, Difference};
 pub use dtw::{distance, DtwOptions, WarpingPath};
 pub use error::{AlignError, Side};
 pub use frame_map::FrameMap;
-pub use piecewise::{align, Alignment, Anchor};
+pub use piecewise::{align, align_ignoring_offsets, Alignment, Anchor};
 pub use series::Series;

@@ -4,7 +4,7 @@
 
 use crate::band::Band;
 use crate::dtw::{check, finite, inputs, path_within, DtwOptions, WarpingPath};
-use crate::{AlignError, FrameMap, Series};
+use crate::{deviations, AlignError, Difference, FrameMap, Series};
 
 /// A trainee frame and the expert frame that must match it (the same event on both sides).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -90,6 +90,51 @@ pub fn align(
         path: WarpingPath::from_pairs(pairs),
         anchors: anchors.to_vec(),
     })
+}
+
+/// Rounds of [`align_ignoring_offsets`] at most; the path settles in two or three.
+const OFFSET_ROUNDS: usize = 5;
+
+/// Like [`align`], but constant per-dimension offsets between trainee and expert (another posture,
+/// a joint held a few degrees off) do not steer the path. DTW of the values would trade part of
+/// such an offset for a shift in time wherever that dimension moves faster than the others;
+/// derivative DTW ignores offsets but, matching slopes, misreads a change of tempo. So: align,
+/// take each dimension's mean difference along the alignment as its offset, remove it from the
+/// trainee and align again, until the path stays the same. The alignment's distance is that of
+/// the trainee without its offsets.
+pub fn align_ignoring_offsets(
+    trainee: Series,
+    expert: Series,
+    anchors: &[Anchor],
+    options: DtwOptions,
+) -> Result<Alignment, AlignError> {
+    let mut alignment = align(trainee, expert, anchors, options)?;
+    let mut shifted = trainee.values().to_vec();
+    for _ in 1..OFFSET_ROUNDS {
+        let offsets = deviations(
+            Series::new(&shifted, trainee.dims())?,
+            expert,
+            &alignment.frame_map(),
+            Difference::Plain,
+        )?;
+        for frame in shifted.chunks_exact_mut(trainee.dims()) {
+            for (v, offset) in frame.iter_mut().zip(&offsets) {
+                *v -= offset.mean;
+            }
+        }
+        let next = align(
+            Series::new(&shifted, trainee.dims())?,
+            expert,
+            anchors,
+            options,
+        )?;
+        let settled = next.path == alignment.path;
+        alignment = next;
+        if settled {
+            break;
+        }
+    }
+    Ok(alignment)
 }
 
 fn check_anchors(

@@ -2,8 +2,11 @@
 //! stretched in one phase, offset on one dimension.
 
 use swing::{
-    align, deviations, distance, AlignError, Anchor, Difference, DtwOptions, Series, Side,
+    align, align_ignoring_offsets, deviations, distance, AlignError, Alignment, Anchor, Difference,
+    DtwOptions, Series, Side,
 };
+
+type Aligner = fn(Series, Series, &[Anchor], DtwOptions) -> Result<Alignment, AlignError>;
 
 /// splitmix64: deterministic test data without a dependency.
 struct Rng(u64);
@@ -261,8 +264,13 @@ fn a_phase_stretched_by_1_3_is_recovered_by_the_piecewise_path() {
     };
     let dims = 54;
     let expert_values = curves(320, dims, 3, |i| i as f64);
+    // And the same copy with dimension 17 held 10° off.
     let trainee_values = curves(350, dims, 3, warp);
-    let (trainee, expert) = (series(&trainee_values, dims), series(&expert_values, dims));
+    let mut offset_values = trainee_values.clone();
+    for frame in offset_values.chunks_exact_mut(dims) {
+        frame[17] += 10.0;
+    }
+    let expert = series(&expert_values, dims);
     let anchors = [
         Anchor {
             trainee: 100,
@@ -275,27 +283,44 @@ fn a_phase_stretched_by_1_3_is_recovered_by_the_piecewise_path() {
     ];
     // Not derivative DTW: a stretched copy's slopes are 1/1.3 of the expert's, so matching slopes
     // is not matching phases (it maps up to 0.9 frame off here).
-    for opts in [options(Some(40), false), options(None, false)] {
-        let alignment = align(trainee, expert, &anchors, opts).expect("valid");
-        let pairs = alignment.path().pairs();
-        assert!(pairs.contains(&(100, 100)) && pairs.contains(&(230, 200)));
-        let map = alignment.frame_map();
-        for i in 0..350 {
-            let error = (map.expert_frame(i as f64) - warp(i)).abs();
-            // Whole-frame matches alone would be up to 0.46 frame off (0.57° here).
-            assert!(
-                error < 0.15,
-                "{opts:?}: trainee frame {i} mapped off by {error} frames"
-            );
-        }
-        let devs = deviations(trainee, expert, &map, Difference::Degrees).expect("same shapes");
-        for (d, dev) in devs.iter().enumerate() {
-            assert!(
-                dev.max < 0.5,
-                "{opts:?}: dimension {d} deviates {} at {}",
-                dev.max,
-                dev.max_at_trainee_frame
-            );
+    let cases: [(&str, Aligner, &[f64], f64); 3] = [
+        ("align", align, &trainee_values, 0.0),
+        (
+            "align_ignoring_offsets",
+            align_ignoring_offsets,
+            &trainee_values,
+            0.0,
+        ),
+        (
+            "align_ignoring_offsets, offset",
+            align_ignoring_offsets,
+            &offset_values,
+            10.0,
+        ),
+    ];
+    for (name, aligner, values, offset) in cases {
+        let trainee = series(values, dims);
+        for opts in [options(Some(40), false), options(None, false)] {
+            let alignment = aligner(trainee, expert, &anchors, opts).expect("valid");
+            let pairs = alignment.path().pairs();
+            assert!(pairs.contains(&(100, 100)) && pairs.contains(&(230, 200)));
+            let map = alignment.frame_map();
+            for i in 0..350 {
+                let error = (map.expert_frame(i as f64) - warp(i)).abs();
+                // Whole-frame matches alone would be up to 0.46 frame off (0.57° here).
+                assert!(
+                    error < 0.15,
+                    "{name} {opts:?}: trainee frame {i} mapped off by {error} frames"
+                );
+            }
+            let devs = deviations(trainee, expert, &map, Difference::Degrees).expect("same shapes");
+            for (d, dev) in devs.iter().enumerate() {
+                let expected = if d == 17 { offset } else { 0.0 };
+                assert!(
+                    (dev.max - expected).abs() < 0.5 && (dev.mean - expected).abs() < 0.5,
+                    "{name} {opts:?}: dimension {d}: {dev:?}"
+                );
+            }
         }
     }
 }
@@ -309,18 +334,32 @@ fn an_offset_on_one_dimension_shows_on_that_dimension_alone() {
         frame[17] += 10.0;
     }
     let (trainee, expert) = (series(&trainee_values, dims), series(&expert_values, dims));
-    // Derivative DTW: DTW of the values would trade part of the offset for a shift in time where
-    // dimension 17 moves fast and the others slowly (0.9° on dimension 0 here); slopes have no
-    // offset.
-    for opts in [options(None, true), options(Some(100), true)] {
-        let map = align(trainee, expert, &[], opts)
+    // DTW of the values trades part of the offset for a shift in time where dimension 17 moves
+    // fast and the others slowly: the other dimensions then show deviations that are not there.
+    let map = align(trainee, expert, &[], DtwOptions::default())
+        .expect("valid")
+        .frame_map();
+    let devs = deviations(trainee, expert, &map, Difference::Degrees).expect("same shapes");
+    assert!(devs[0].max > 0.5, "the premise: {:?}", devs[0]);
+    // Slopes have no offset; and removing the offsets found along the path settles on the
+    // identity.
+    let cases: [(Aligner, DtwOptions); 4] = [
+        (align, options(None, true)),
+        (align, options(Some(100), true)),
+        (align_ignoring_offsets, options(None, false)),
+        (align_ignoring_offsets, options(Some(100), false)),
+    ];
+    for (aligner, opts) in cases {
+        let map = aligner(trainee, expert, &[], opts)
             .expect("valid")
             .frame_map();
         let devs = deviations(trainee, expert, &map, Difference::Degrees).expect("same shapes");
         for (d, dev) in devs.iter().enumerate() {
             if d == 17 {
                 assert!(
-                    (dev.rms - 10.0).abs() < 1e-9 && (dev.max - 10.0).abs() < 1e-9,
+                    (dev.rms - 10.0).abs() < 1e-9
+                        && (dev.max - 10.0).abs() < 1e-9
+                        && (dev.mean - 10.0).abs() < 1e-9,
                     "{opts:?}: {dev:?}"
                 );
             } else {
