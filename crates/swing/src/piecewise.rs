@@ -92,7 +92,7 @@ pub fn align(
     })
 }
 
-/// Rounds of [`align_ignoring_offsets`] at most; the path settles in two or three.
+/// Rounds of [`align_ignoring_offsets`] at most (each one a whole alignment).
 const OFFSET_ROUNDS: usize = 5;
 
 /// Like [`align`], but constant per-dimension offsets between trainee and expert (another posture,
