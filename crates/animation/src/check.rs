@@ -52,6 +52,45 @@ impl Violation {
     }
 }
 
+/// Report lines for a set of violations: one a violation when they are few; one a joint and
+/// axis (how many keys, the worst value and where) when a dense capture has many.
+pub fn describe_all(violations: &[Violation], frames_per_second: u32) -> Vec<String> {
+    const LISTED: usize = 20;
+    if violations.len() <= LISTED {
+        return violations
+            .iter()
+            .map(|v| v.describe(frames_per_second))
+            .collect();
+    }
+    let mut groups: Vec<(Violation, usize)> = Vec::new();
+    for v in violations {
+        let excess = |v: &Violation| (v.value - v.limit).abs();
+        match groups
+            .iter_mut()
+            .find(|(g, _)| g.joint == v.joint && g.axis == v.axis)
+        {
+            Some((worst, count)) => {
+                *count += 1;
+                if excess(v) > excess(worst) {
+                    *worst = *v;
+                }
+            }
+            None => groups.push((*v, 1)),
+        }
+    }
+    groups
+        .iter()
+        .map(|(worst, count)| {
+            format!(
+                "{} {} beyond its limit at {count} keys; worst: {}",
+                worst.joint.name(),
+                worst.axis.name(),
+                worst.describe(frames_per_second)
+            )
+        })
+        .collect()
+}
+
 /// Every key at which a joint lies outside its range, in key order.
 pub fn check_limits(clip: &Clip, limits: &JointLimits) -> Vec<Violation> {
     let mut violations = Vec::new();
@@ -108,6 +147,26 @@ mod tests {
         assert!(violations
             .iter()
             .any(|v| v.joint == Joint::LKnee && v.value < 0.0 && v.limit == 0.0));
+    }
+
+    #[test]
+    fn many_violations_are_reported_once_per_joint_and_axis() {
+        let mut clip = SeedWalk::builtin().to_clip("walk");
+        for key in &mut clip.keys {
+            key.pose.set_angle(body::Part::LLowerLeg, Axis::Y, 3.0);
+            key.pose.set_angle(body::Part::RLowerLeg, Axis::Y, -2.0);
+            key.pose.set_angle(body::Part::LToes, Axis::Z, 1.0);
+        }
+        clip.keys[4].pose.set_angle(body::Part::LLowerLeg, Axis::Y, 9.0);
+        let violations = check_limits(&clip, &JointLimits::default());
+        assert!(violations.len() > 20);
+        let lines = describe_all(&violations, 20);
+        assert_eq!(lines.len(), 5, "{lines:?}"); // both hips' x, both knees' y, the toes' z
+        let knee = lines.iter().find(|l| l.starts_with("l_knee y")).unwrap();
+        assert!(
+            knee.contains("at 9 keys") && knee.contains("= 9° at key 4"),
+            "{knee}"
+        );
     }
 
     #[test]

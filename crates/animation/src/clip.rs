@@ -1,6 +1,6 @@
 //! A keyframe clip: absolute poses at times, played once or looped, linearly interpolated.
 
-use body::{Axis, Part, Pose};
+use body::{Axis, Ground, Part, Pose};
 
 /// Clip time is in seconds. The seed's walk spends one second per key interval, so sampling N
 /// frames per second gives the seed's N frames between keyframes.
@@ -24,6 +24,11 @@ pub struct Clip {
     pub repeat: Repeat,
     /// At least two keys (one for a still pose played once), times strictly increasing.
     pub keys: Vec<Keyframe>,
+    /// The rate the motion was captured at, frames per second; `None` for keyframes, which
+    /// play at whatever rate is asked.
+    pub frame_rate: Option<u32>,
+    /// How the body meets the floor: keyframes by contact, captures at their own height.
+    pub ground: Ground,
 }
 
 /// Where a looping clip fails to return to its start: the largest gap between its last and
@@ -117,6 +122,7 @@ impl Clip {
         for (out, to) in pose.rotations.iter_mut().zip(&b.pose.rotations) {
             *out += (*to - *out) * u;
         }
+        pose.translation += (b.pose.translation - pose.translation) * u;
         pose
     }
 

@@ -4,16 +4,19 @@
 //! ```toml
 //! name = "limp"
 //! repeat = "loop"          # or "once"; a loop's last key closes the cycle
+//! frame_rate = 120         # optional: the rate a capture was recorded at
+//! ground = "contact"       # or "capture": the root's height as recorded (optional)
 //!
 //! [[key]]
 //! time = 0.0               # seconds
+//! translation = { z = 0.1 } # the base's displacement from its rest place (optional)
 //! l_hip = { x = -30.0 }
 //! r_shoulder = { x = -40.0, z = -5.0 }
 //! ```
 
 use crate::clip::{Clip, Keyframe, Repeat};
 use body::source::{line_column, name_list};
-use body::{Axis, Joint, Part, Pose};
+use body::{Axis, Ground, Joint, Part, Pose};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -50,6 +53,8 @@ fn part_for_name(name: &str) -> Option<Part> {
 struct ClipFile {
     name: Option<String>,
     repeat: Option<Spanned<String>>,
+    frame_rate: Option<Spanned<i64>>,
+    ground: Option<Spanned<String>>,
     #[serde(default)]
     key: Vec<BTreeMap<Spanned<String>, Spanned<toml::Value>>>,
 }
@@ -90,6 +95,36 @@ impl Clip {
                 }
             },
         };
+        let frame_rate = match &file.frame_rate {
+            None => None,
+            Some(rate) => Some(
+                u32::try_from(*rate.get_ref())
+                    .ok()
+                    .filter(|r| (1..=100_000).contains(r))
+                    .ok_or_else(|| {
+                        invalid(
+                            rate.span(),
+                            format!(
+                                "frame_rate: expected whole frames per second from 1 to 100000, found {}",
+                                rate.get_ref()
+                            ),
+                        )
+                    })?,
+            ),
+        };
+        let ground = match &file.ground {
+            None => Ground::Contact,
+            Some(g) => match g.get_ref().as_str() {
+                "contact" => Ground::Contact,
+                "capture" => Ground::Capture,
+                other => {
+                    return Err(invalid(
+                        g.span(),
+                        format!("ground: expected \"contact\" or \"capture\", found \"{other}\""),
+                    ))
+                }
+            },
+        };
         let mut keys: Vec<Keyframe> = Vec::with_capacity(file.key.len());
         let mut previous_time_span = None;
         for table in &file.key {
@@ -106,17 +141,23 @@ impl Clip {
                     time = Some((t, value.span()));
                     continue;
                 }
+                if name.get_ref() == "translation" {
+                    pose.translation = axis_values(value.get_ref(), "distance").map_err(|m| {
+                        invalid(value.span(), format!("translation: {m}"))
+                    })?;
+                    continue;
+                }
                 let part = part_for_name(name.get_ref()).ok_or_else(|| {
                     invalid(
                         name.span(),
                         format!(
-                            "unknown joint `{}`; expected `time`, `base` or one of: {}",
+                            "unknown joint `{}`; expected `time`, `translation`, `base` or one of: {}",
                             name.get_ref(),
                             name_list(&Joint::ALL, |j| j.name())
                         ),
                     )
                 })?;
-                pose.rotations[part.index()] = axis_angles(value.get_ref()).map_err(|message| {
+                pose.rotations[part.index()] = axis_values(value.get_ref(), "degrees").map_err(|message| {
                     invalid(value.span(), format!("{}: {message}", name.get_ref()))
                 })?;
             }
@@ -156,6 +197,8 @@ impl Clip {
             name: file.name.unwrap_or_else(|| "clip".into()),
             repeat,
             keys,
+            frame_rate,
+            ground,
         })
     }
 
@@ -163,22 +206,27 @@ impl Clip {
         let mut out = String::new();
         let _ = writeln!(out, "name = {}", toml::Value::String(self.name.clone()));
         let _ = writeln!(out, "repeat = \"{}\"", repeat_name(self.repeat));
+        if let Some(rate) = self.frame_rate {
+            let _ = writeln!(out, "frame_rate = {rate}");
+        }
+        if self.ground == Ground::Capture {
+            let _ = writeln!(out, "ground = \"capture\"");
+        }
         for key in &self.keys {
             let _ = writeln!(out, "\n[[key]]\ntime = {:?}", key.time);
-            for part in Part::TOP_DOWN {
-                let rotation = key.pose.rotations[part.index()];
+            let named = std::iter::once(("translation", key.pose.translation)).chain(
+                Part::TOP_DOWN
+                    .iter()
+                    .map(|p| (articulation_name(*p), key.pose.rotations[p.index()])),
+            );
+            for (name, values) in named {
                 let axes: Vec<String> = Axis::ALL
                     .iter()
-                    .filter(|a| rotation[a.index()] != 0.0)
-                    .map(|a| format!("{} = {:?}", a.name(), rotation[a.index()]))
+                    .filter(|a| values[a.index()] != 0.0)
+                    .map(|a| format!("{} = {:?}", a.name(), values[a.index()]))
                     .collect();
                 if !axes.is_empty() {
-                    let _ = writeln!(
-                        out,
-                        "{} = {{ {} }}",
-                        articulation_name(part),
-                        axes.join(", ")
-                    );
+                    let _ = writeln!(out, "{name} = {{ {} }}", axes.join(", "));
                 }
             }
         }
@@ -202,7 +250,8 @@ fn finite_number(value: &toml::Value) -> Option<f32> {
     number.is_finite().then_some(number)
 }
 
-fn axis_angles(value: &toml::Value) -> Result<glam::Vec3, String> {
+/// `{ x = …, y = …, z = … }`, any axis left out at 0; `unit` names what the numbers are.
+fn axis_values(value: &toml::Value, unit: &str) -> Result<glam::Vec3, String> {
     let table = value
         .as_table()
         .ok_or("expected a table like { x = 10.0, y = 0.0, z = 0.0 }")?;
@@ -213,7 +262,7 @@ fn axis_angles(value: &toml::Value) -> Result<glam::Vec3, String> {
             .find(|a| a.name() == axis_name)
             .ok_or_else(|| format!("unknown axis `{axis_name}`; expected x, y or z"))?;
         angles[axis.index()] = finite_number(angle).ok_or_else(|| {
-            format!("{axis_name}: expected a finite number of degrees, found {angle}")
+            format!("{axis_name}: expected a finite number ({unit}), found {angle}")
         })?;
     }
     Ok(angles)

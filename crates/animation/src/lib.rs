@@ -6,7 +6,7 @@ pub mod clip;
 pub mod clip_file;
 pub mod seed_data;
 
-pub use check::{check_limits, LimitMode, Violation};
+pub use check::{check_limits, describe_all, LimitMode, Violation};
 pub use clip::{Clip, ClosureGap, Keyframe, Repeat};
 pub use clip_file::ClipError;
 pub use seed_data::{DataError, SeedWalk};

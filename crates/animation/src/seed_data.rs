@@ -6,7 +6,7 @@ use body::{Axis, Part, Pose};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-pub const COLUMNS: usize = 15;
+pub const COLUMNS: usize = body::skeleton::SEED_PART_COUNT;
 pub const LINES: usize = 5;
 
 /// The seed's own walk (thesis §5.2.1), built in.
@@ -113,7 +113,7 @@ impl SeedWalk {
         let mut keys = vec![key_at(0.0, &angles)];
         for interval in 0..8 {
             let change = &self.changes[interval % 4];
-            for part in Part::ALL {
+            for &part in Part::seed_columns() {
                 // Intervals 5–8: each side takes the other side's change.
                 let source = if interval < 4 { part } else { part.mirror() };
                 angles[part.index()] += change[source.index()];
@@ -124,13 +124,15 @@ impl SeedWalk {
             name: name.to_string(),
             repeat: Repeat::Loop,
             keys,
+            frame_rate: None,
+            ground: body::Ground::Contact,
         }
     }
 }
 
 fn key_at(time: f32, angles: &[f32; COLUMNS]) -> Keyframe {
     let mut pose = Pose::default();
-    for part in Part::ALL {
+    for &part in Part::seed_columns() {
         pose.set_angle(part, Axis::X, angles[part.index()]);
     }
     Keyframe { time, pose }

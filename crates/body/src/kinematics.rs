@@ -63,6 +63,17 @@ pub struct PosedPrimitive {
     pub transform: Affine3A,
 }
 
+/// How a posed body meets the floor.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Ground {
+    /// The lowest point of the drawn geometry rests on y = 0 (keyframes; the seed's rule).
+    #[default]
+    Contact,
+    /// The base stands at its rest height plus the pose's vertical root translation (motion
+    /// capture, whose own floor contact is in the data).
+    Capture,
+}
+
 /// A person's body as immutable runtime data: parents, rest offsets and primitives.
 #[derive(Clone, Debug)]
 pub struct Body {
@@ -140,13 +151,24 @@ impl Body {
 
     /// Forward kinematics into `out`, then ground contact: the base moves vertically so the
     /// lowest point of the geometry rests on y = 0 (found from the part frames, without placing
-    /// the primitives).
+    /// the primitives). The pose's horizontal root translation is kept.
     pub fn pose_into(&self, pose: &Pose, out: &mut PosedBody) {
+        self.pose_into_grounded(pose, Ground::Contact, out);
+    }
+
+    /// Forward kinematics into `out`, grounded as asked.
+    pub fn pose_into_grounded(&self, pose: &Pose, ground: Ground, out: &mut PosedBody) {
+        let root = match ground {
+            Ground::Contact => Vec3A::new(pose.translation.x, 0.0, pose.translation.z),
+            Ground::Capture => {
+                Vec3A::from(pose.translation) + Vec3A::new(0.0, self.standing_base_height, 0.0)
+            }
+        };
         for part in Part::TOP_DOWN {
             let i = part.index();
             let parent = match part.parent() {
                 Some(parent) => out.parts[parent.index()],
-                None => Affine3A::IDENTITY,
+                None => Affine3A::from_translation(root.into()),
             };
             out.parts[i] = Affine3A {
                 matrix3: rotate(parent.matrix3, pose.rotations[i]),
@@ -159,9 +181,11 @@ impl Body {
             .enumerate()
             .map(|(index, p)| (p.lowest_y(&out.parts[p.part.index()]), index))
             .fold((f32::MAX, 0), |a, b| if b.0 < a.0 { b } else { a });
-        let lift = Vec3A::new(0.0, -lowest, 0.0);
-        for frame in &mut out.parts {
-            frame.translation += lift;
+        if ground == Ground::Contact {
+            let lift = Vec3A::new(0.0, -lowest, 0.0);
+            for frame in &mut out.parts {
+                frame.translation += lift;
+            }
         }
         out.base_y = out.parts[Part::Base.index()].translation.y - self.standing_base_height;
         // Measured again on the lowest primitive after the lift, not assumed to be 0.
@@ -217,14 +241,16 @@ fn rest_offset(s: &BodySize, part: Part) -> Vec3 {
     match part {
         Part::Base => Vec3::ZERO,
         Part::Torso => Vec3::new(0.0, g(M::BaseHeight) / 2.0 + g(M::TorsoJointSize), 0.0),
-        Part::Head => Vec3::new(
+        // The chest joint splits the torso's box: the abdomen below, the chest above.
+        Part::Chest => Vec3::new(
             0.0,
-            g(M::TorsoJointSize) + g(M::TorsoHeight) + g(M::HeadJointSize),
+            g(M::TorsoJointSize) + g(M::TorsoHeight) - g(M::ChestHeight),
             0.0,
         ),
+        Part::Head => Vec3::new(0.0, g(M::ChestHeight) + g(M::HeadJointSize), 0.0),
         Part::LUpperArm | Part::RUpperArm => Vec3::new(
             x * (g(M::TorsoWidth) / 2.0 + g(M::UpArmJointSize)),
-            g(M::TorsoJointSize) + g(M::TorsoHeight) - g(M::UpArmJointSize),
+            g(M::ChestHeight) - g(M::UpArmJointSize),
             0.0,
         ),
         Part::LLowerArm | Part::RLowerArm => Vec3::new(
@@ -253,7 +279,19 @@ fn rest_offset(s: &BodySize, part: Part) -> Vec3 {
             -(g(M::LoLegJointSize) + g(M::LoLegHeight) + g(M::FootJointSize)),
             0.0,
         ),
+        // The toe joint splits the foot's box at the ball of the foot, halfway up the box.
+        Part::LToes | Part::RToes => Vec3::new(
+            0.0,
+            -(g(M::FootJointSize) + g(M::FootHeight) / 2.0),
+            toe_joint_z(s),
+        ),
     }
+}
+
+/// How far forward of the ankle the toe joint sits: the foot's box runs from half its width
+/// behind the ankle to `foot` in front of that.
+fn toe_joint_z(s: &BodySize) -> f32 {
+    s.get(M::Foot) - s.get(M::FootWidth) / 2.0 - s.get(M::ToeLength)
 }
 
 /// What a part is drawn as, in its own frame: its joint sphere and its box.
@@ -291,7 +329,7 @@ fn part_primitives(s: &BodySize, part: Part) -> Vec<PartPrimitive> {
         }
         Part::Torso => {
             let joint = g(M::TorsoJointSize);
-            let height = g(M::TorsoHeight);
+            let height = g(M::TorsoHeight) - g(M::ChestHeight);
             vec![
                 sphere(joint),
                 cuboid(
@@ -299,6 +337,14 @@ fn part_primitives(s: &BodySize, part: Part) -> Vec<PartPrimitive> {
                     Vec3::new(g(M::TorsoWidth), height, g(M::Torso)),
                 ),
             ]
+        }
+        // No sphere: the chest joint lies inside the torso's box.
+        Part::Chest => {
+            let height = g(M::ChestHeight);
+            vec![cuboid(
+                Vec3::new(0.0, height / 2.0, 0.0),
+                Vec3::new(g(M::TorsoWidth), height, g(M::Torso)),
+            )]
         }
         Part::Head => {
             let joint = g(M::HeadJointSize);
@@ -345,8 +391,9 @@ fn part_primitives(s: &BodySize, part: Part) -> Vec<PartPrimitive> {
         ),
         Part::LFoot | Part::RFoot => {
             let joint = g(M::FootJointSize);
-            let (height, width, length) = (g(M::FootHeight), g(M::FootWidth), g(M::Foot));
-            // The heel sits under the ankle; the toes point forward (+z).
+            let (height, width) = (g(M::FootHeight), g(M::FootWidth));
+            // The heel sits under the ankle; the foot points forward (+z) to the toe joint.
+            let length = toe_joint_z(s) + width / 2.0;
             vec![
                 sphere(joint),
                 cuboid(
@@ -354,6 +401,14 @@ fn part_primitives(s: &BodySize, part: Part) -> Vec<PartPrimitive> {
                     Vec3::new(width, height, length),
                 ),
             ]
+        }
+        // No sphere: the toes are the front of the foot's box, turning at its mid-height.
+        Part::LToes | Part::RToes => {
+            let length = g(M::ToeLength);
+            vec![cuboid(
+                Vec3::new(0.0, 0.0, length / 2.0),
+                Vec3::new(g(M::FootWidth), g(M::FootHeight), length),
+            )]
         }
     }
 }
@@ -451,6 +506,74 @@ mod tests {
             .map(|p| lowest_point(p.shape, &p.transform))
             .fold(f32::MAX, f32::min);
         assert!(lowest.abs() < 1e-5 && posed.min_y.abs() < 1e-5);
+    }
+
+    /// The lowest and highest world point of a part's boxes along an axis.
+    fn box_extent(body: &Body, posed: &PosedBody, parts: &[Part], axis: usize) -> (f32, f32) {
+        body.place_primitives(posed)
+            .filter(|p| p.shape == Shape::Box && parts.contains(&p.part))
+            .flat_map(|p| {
+                (0..8).map(move |i| {
+                    let corner = Vec3::new(
+                        if i & 1 == 0 { -1.0 } else { 1.0 },
+                        if i & 2 == 0 { -1.0 } else { 1.0 },
+                        if i & 4 == 0 { -1.0 } else { 1.0 },
+                    );
+                    p.transform.transform_point3(corner)[axis]
+                })
+            })
+            .fold((f32::MAX, f32::MIN), |(lo, hi), v| (lo.min(v), hi.max(v)))
+    }
+
+    #[test]
+    fn the_new_joints_split_the_seed_boxes_without_changing_the_rest_look() {
+        let body = body();
+        let standing = body.pose(&Pose::default());
+        let size = BodySize::default();
+        // Abdomen and chest together are the seed's torso box, the chest on top.
+        let (bottom, top) = box_extent(&body, &standing, &[Part::Torso, Part::Chest], 1);
+        assert!((top - bottom - size.get(M::TorsoHeight)).abs() < 1e-5);
+        let (chest_bottom, chest_top) = box_extent(&body, &standing, &[Part::Chest], 1);
+        assert!((chest_top - top).abs() < 1e-6);
+        assert!((chest_top - chest_bottom - size.get(M::ChestHeight)).abs() < 1e-5);
+        // Foot and toes together are the seed's foot box, the toes in front.
+        let (heel, front) = box_extent(&body, &standing, &[Part::LFoot, Part::LToes], 2);
+        assert!((front - heel - size.get(M::Foot)).abs() < 1e-5);
+        let (toes_back, toes_front) = box_extent(&body, &standing, &[Part::LToes], 2);
+        assert!((toes_front - front).abs() < 1e-6);
+        assert!((toes_front - toes_back - size.get(M::ToeLength)).abs() < 1e-5);
+        // The arms and head hang from the chest at the seed's heights.
+        let shoulder = standing.joint_position(Part::LUpperArm).y;
+        assert!((top - size.get(M::UpArmJointSize) - shoulder).abs() < 1e-5);
+    }
+
+    #[test]
+    fn toes_bend_upward_at_the_ball_of_the_foot() {
+        let mut pose = Pose::default();
+        pose.set_angle(Part::LToes, Axis::X, -40.0);
+        let bent = body().pose(&pose);
+        let standing = posed(&[]);
+        let (_, tip_up) = box_extent(&body(), &bent, &[Part::LToes], 1);
+        let (_, tip_flat) = box_extent(&body(), &standing, &[Part::LToes], 1);
+        assert!(tip_up > tip_flat + 0.02, "{tip_up} vs {tip_flat}");
+        assert!(bent.min_y.abs() < 1e-5);
+    }
+
+    #[test]
+    fn capture_grounding_keeps_the_recorded_height_and_contact_only_the_horizontal() {
+        let body = body();
+        let mut pose = Pose::default();
+        pose.translation = Vec3::new(0.5, 0.3, -2.0);
+        let mut out = PosedBody::default();
+        body.pose_into_grounded(&pose, Ground::Capture, &mut out);
+        let rest = posed(&[]).joint_position(Part::Base);
+        let base = out.joint_position(Part::Base);
+        assert!((base - rest - pose.translation).length() < 1e-5, "{base}");
+        assert!((out.min_y - 0.3).abs() < 1e-5 && (out.base_y - 0.3).abs() < 1e-5);
+        body.pose_into_grounded(&pose, Ground::Contact, &mut out);
+        let base = out.joint_position(Part::Base);
+        assert!((base - rest - Vec3::new(0.5, 0.0, -2.0)).length() < 1e-5, "{base}");
+        assert!(out.min_y.abs() < 1e-5);
     }
 
     #[test]

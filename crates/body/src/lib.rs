@@ -1,4 +1,4 @@
-//! The person: the seed's 15-part skeleton, sizes and profiles, joint limits, forward
+//! The person: the seed's 15-part skeleton grown to 18 parts (chest and toes), sizes and profiles, joint limits, forward
 //! kinematics and ground contact. Plain data, no rendering.
 //!
 //! Conventions (DESIGN.md §2): right-handed, +y up, floor at y = 0, the body faces +z and its
@@ -12,7 +12,7 @@ pub mod size;
 pub mod skeleton;
 pub mod source;
 
-pub use kinematics::{Body, PosedBody, PosedPrimitive, Shape};
+pub use kinematics::{Body, Ground, PosedBody, PosedPrimitive, Shape};
 pub use limits::{JointLimit, JointLimits, Range};
 pub use pose::Pose;
 pub use profile::{Profile, ProfileError};

@@ -55,7 +55,7 @@ impl JointLimit {
     }
 }
 
-/// Limits for all 14 joints.
+/// Limits for every joint.
 #[derive(Clone, Debug, PartialEq)]
 pub struct JointLimits {
     joints: [JointLimit; JOINT_COUNT],
@@ -106,6 +106,11 @@ fn default_axes(joint: Joint) -> [Range; 3] {
         // Ankle plantarflexion 50 (toes down, +x), dorsiflexion 20; inversion 35 / eversion 15
         // about the foot's length (z; inversion turns the sole inward, −z on the left).
         Joint::LAnkle | Joint::RAnkle => [r(-20.0, 50.0), r(0.0, 0.0), r(-35.0, 15.0)],
+        // The thoracic share of the trunk's range (ours; AAOS gives the trunk as a whole, which
+        // the waist keeps): flexion 40, extension 20, rotation 35, lateral bend 25.
+        Joint::Chest => [r(-20.0, 40.0), r(-35.0, 35.0), r(-25.0, 25.0)],
+        // Toes at the first metatarsophalangeal joint: extension 70 (toes up, −x), flexion 45.
+        Joint::LToe | Joint::RToe => [r(-70.0, 45.0), r(0.0, 0.0), r(0.0, 0.0)],
     };
     match joint.side() {
         Side::Right => {

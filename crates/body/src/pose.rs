@@ -1,8 +1,9 @@
-//! A pose: the rotation of every part relative to its parent (the base's is the root's).
+//! A pose: the rotation of every part relative to its parent (the base's is the root's), and
+//! where the root has moved.
 
 use crate::limits::JointLimits;
 use crate::skeleton::{Axis, Joint, Part, PART_COUNT};
-use glam::{EulerRot, Mat3A, Vec3};
+use glam::{Mat3A, Vec3};
 
 /// Rotations in degrees, `[x, y, z]` per part, indexed by [`Part::index`].
 ///
@@ -11,6 +12,9 @@ use glam::{EulerRot, Mat3A, Vec3};
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Pose {
     pub rotations: [Vec3; PART_COUNT],
+    /// The base's displacement from where it stands at rest, in the body's units (motion
+    /// capture walks forward); zero for the seed's keyframes. See [`crate::Ground`] for y.
+    pub translation: Vec3,
 }
 
 impl Pose {
@@ -37,25 +41,25 @@ impl Pose {
     }
 }
 
-/// `basis` turned by one part's `[x, y, z]` degrees in the declared order: `basis · R`.
+/// `basis` turned by one part's `[x, y, z]` degrees in the declared order: `basis · Rx · Ry · Rz`.
 #[inline]
 pub(crate) fn rotate(basis: Mat3A, degrees: Vec3) -> Mat3A {
-    // Most joints of a walk turn about x only: one sine/cosine and two columns to mix are much
-    // cheaper than three of each and a full matrix product.
-    if degrees.y == 0.0 && degrees.z == 0.0 {
-        if degrees.x == 0.0 {
-            return basis;
-        }
+    // Each turn mixes two columns of the basis with one sine/cosine: much cheaper than building
+    // three rotations and multiplying matrices, and a turn of 0° (most axes of a walk) is free.
+    let (mut x, mut y, mut z) = (basis.x_axis, basis.y_axis, basis.z_axis);
+    if degrees.x != 0.0 {
         let (sin, cos) = sin_cos_degrees(degrees.x);
-        Mat3A::from_cols(
-            basis.x_axis,
-            basis.y_axis * cos + basis.z_axis * sin,
-            basis.z_axis * cos - basis.y_axis * sin,
-        )
-    } else {
-        let r = degrees * (std::f32::consts::PI / 180.0);
-        basis * Mat3A::from_euler(EulerRot::XYZ, r.x, r.y, r.z)
+        (y, z) = (y * cos + z * sin, z * cos - y * sin);
     }
+    if degrees.y != 0.0 {
+        let (sin, cos) = sin_cos_degrees(degrees.y);
+        (x, z) = (x * cos - z * sin, x * sin + z * cos);
+    }
+    if degrees.z != 0.0 {
+        let (sin, cos) = sin_cos_degrees(degrees.z);
+        (x, y) = (x * cos + y * sin, y * cos - x * sin);
+    }
+    Mat3A::from_cols(x, y, z)
 }
 
 /// Sine and cosine of an angle in degrees. The reduction to a quarter turn is exact in degrees,

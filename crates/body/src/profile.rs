@@ -273,6 +273,18 @@ impl Profile {
                 ));
             }
         }
+        // The new joints split a segment: each part must keep some of it.
+        for (part, whole) in [
+            (Measure::ChestHeight, Measure::TorsoHeight),
+            (Measure::ToeLength, Measure::Foot),
+        ] {
+            let (part_value, whole_value) = (self.size.get(part), self.size.get(whole));
+            if part_value >= whole_value {
+                return Err(format!(
+                    "{part} = {part_value} must be less than {whole} = {whole_value}"
+                ));
+            }
+        }
         Ok(())
     }
 

@@ -1,11 +1,12 @@
-//! The seed's 31 body measures (`CBodySize`), which of them a person sets and how the others
-//! follow. A measure is either *set* (stored in the profile) or *derived* by the rule below from
+//! The body's 33 measures: the seed's 31 (`CBodySize`) and the two its new joints need (where the
+//! chest joint splits the torso, how long the toes are); which of them a person sets and how the
+//! others follow. A measure is either *set* (stored in the profile) or *derived* by the rule below from
 //! the others; setting one re-derives everything that depends on it, so the body never jumps
 //! (the seed forgot to update LEG_HEIGHT after its size dialog).
 
 use std::fmt;
 
-/// One of the 31 measures, named as in the seed (lower case).
+/// One of the 33 measures, named as in the seed (lower case).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Measure {
     FootJointSize,
@@ -39,9 +40,13 @@ pub enum Measure {
     LegHeight,
     TorsoJointSize,
     HandJointSize,
+    /// The chest's height: from the chest joint to the torso's top (part of `torso_height`).
+    ChestHeight,
+    /// The toes' length: from the toe joint to the front of the foot (part of `foot`).
+    ToeLength,
 }
 
-pub const MEASURE_COUNT: usize = 31;
+pub const MEASURE_COUNT: usize = 33;
 
 use Measure as M;
 
@@ -78,6 +83,8 @@ impl Measure {
         M::LegHeight,
         M::TorsoJointSize,
         M::HandJointSize,
+        M::ChestHeight,
+        M::ToeLength,
     ];
 
     /// The measures of the seed's size dialog (Figure 34): always set, never derived.
@@ -135,6 +142,8 @@ impl Measure {
             "leg_height",
             "torso_joint_size",
             "hand_joint_size",
+            "chest_height",
+            "toe_length",
         ];
         NAMES[self.index()]
     }
@@ -178,13 +187,17 @@ impl Measure {
             M::Hand => g(M::HandHeight) + g(M::FingerSize),
             M::HeadJointSize => 0.0625 * t,
             M::TorsoJointSize => 0.0625 * t,
+            // The thorax is about 60 % of the trunk from waist to shoulders, the lumbar spine the
+            // rest; the toes (ball of the foot forward) about 30 % of the foot's length.
+            M::ChestHeight => 0.6 * t,
+            M::ToeLength => 0.3 * g(M::Foot),
             _ => return None,
         })
     }
 }
 
 /// Derived measures in an order where each comes after everything its rule reads.
-const DERIVATION_ORDER: [Measure; 17] = [
+const DERIVATION_ORDER: [Measure; 19] = [
     M::FootJointSize,
     M::FootHeight,
     M::FootWidth,
@@ -202,6 +215,8 @@ const DERIVATION_ORDER: [Measure; 17] = [
     M::Hand,
     M::HeadJointSize,
     M::TorsoJointSize,
+    M::ChestHeight,
+    M::ToeLength,
 ];
 
 impl fmt::Display for Measure {
@@ -210,7 +225,7 @@ impl fmt::Display for Measure {
     }
 }
 
-/// All 31 measures of one person, with a record of which were set.
+/// All 33 measures of one person, with a record of which were set.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BodySize {
     values: [f32; MEASURE_COUNT],

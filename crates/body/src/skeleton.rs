@@ -1,9 +1,11 @@
-//! The seed's hierarchy: 15 rigid parts, each but the base hung from its parent by one joint.
+//! The body's hierarchy: the seed's 15 rigid parts and the three its §6.2.1 asks for (the chest,
+//! splitting the torso, and the toes of each foot), each but the base hung from its parent by one
+//! joint.
 
 use serde::{Deserialize, Serialize};
 
-/// A rigid part of the body. The order is the column order of the seed's `data.txt`, so a
-/// part's index is also its angle column.
+/// A rigid part of the body. The first 15 are in the column order of the seed's `data.txt`, so
+/// their index is also their angle column; the parts the seed did not have follow.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Part {
@@ -22,6 +24,10 @@ pub enum Part {
     RUpperLeg,
     RLowerLeg,
     RFoot,
+    /// The upper torso (thorax); `Torso` is the abdomen below it.
+    Chest,
+    LToes,
+    RToes,
 }
 
 /// A joint: where a part hangs from its parent. The base has none; its rotation is the root's.
@@ -41,6 +47,9 @@ pub enum Joint {
     RHip,
     RKnee,
     RAnkle,
+    Chest,
+    LToe,
+    RToe,
 }
 
 /// Which side of the body a part is on (the body's left is +x).
@@ -51,8 +60,10 @@ pub enum Side {
     Right,
 }
 
-pub const PART_COUNT: usize = 15;
-pub const JOINT_COUNT: usize = 14;
+pub const PART_COUNT: usize = 18;
+pub const JOINT_COUNT: usize = 17;
+/// The parts with an angle column in the seed's `data.txt`.
+pub const SEED_PART_COUNT: usize = 15;
 
 impl Part {
     pub const ALL: [Part; PART_COUNT] = [
@@ -71,12 +82,16 @@ impl Part {
         Part::RUpperLeg,
         Part::RLowerLeg,
         Part::RFoot,
+        Part::Chest,
+        Part::LToes,
+        Part::RToes,
     ];
 
     /// Parents before children: the order forward kinematics walks.
     pub const TOP_DOWN: [Part; PART_COUNT] = [
         Part::Base,
         Part::Torso,
+        Part::Chest,
         Part::Head,
         Part::LUpperArm,
         Part::LLowerArm,
@@ -87,9 +102,11 @@ impl Part {
         Part::LUpperLeg,
         Part::LLowerLeg,
         Part::LFoot,
+        Part::LToes,
         Part::RUpperLeg,
         Part::RLowerLeg,
         Part::RFoot,
+        Part::RToes,
     ];
 
     pub fn index(self) -> usize {
@@ -113,27 +130,38 @@ impl Part {
             Part::RUpperLeg => "r_upper_leg",
             Part::RLowerLeg => "r_lower_leg",
             Part::RFoot => "r_foot",
+            Part::Chest => "chest",
+            Part::LToes => "l_toes",
+            Part::RToes => "r_toes",
         }
     }
 
-    /// The part's angle column name in the seed's `data.txt`.
-    pub fn column_name(self) -> &'static str {
-        const COLUMNS: [&str; PART_COUNT] = [
+    /// The parts with a `data.txt` column, in column order.
+    pub fn seed_columns() -> &'static [Part] {
+        &Part::ALL[..SEED_PART_COUNT]
+    }
+
+    /// The part's angle column name in the seed's `data.txt`, if it has one.
+    pub fn column_name(self) -> Option<&'static str> {
+        const COLUMNS: [&str; SEED_PART_COUNT] = [
             "head", "upbody", "lobody", "l_uparm", "l_loarm", "l_hand", "l_upleg", "l_loleg",
             "l_foot", "r_uparm", "r_loarm", "r_hand", "r_upleg", "r_loleg", "r_foot",
         ];
-        COLUMNS[self.index()]
+        COLUMNS.get(self.index()).copied()
     }
 
     pub fn from_column_name(name: &str) -> Option<Part> {
-        Part::ALL.into_iter().find(|p| p.column_name() == name)
+        Part::ALL
+            .into_iter()
+            .find(|p| p.column_name() == Some(name))
     }
 
     pub fn parent(self) -> Option<Part> {
         match self {
             Part::Base => None,
             Part::Torso | Part::LUpperLeg | Part::RUpperLeg => Some(Part::Base),
-            Part::Head | Part::LUpperArm | Part::RUpperArm => Some(Part::Torso),
+            Part::Chest => Some(Part::Torso),
+            Part::Head | Part::LUpperArm | Part::RUpperArm => Some(Part::Chest),
             Part::LLowerArm => Some(Part::LUpperArm),
             Part::LHand => Some(Part::LLowerArm),
             Part::RLowerArm => Some(Part::RUpperArm),
@@ -142,6 +170,8 @@ impl Part {
             Part::LFoot => Some(Part::LLowerLeg),
             Part::RLowerLeg => Some(Part::RUpperLeg),
             Part::RFoot => Some(Part::RLowerLeg),
+            Part::LToes => Some(Part::LFoot),
+            Part::RToes => Some(Part::RFoot),
         }
     }
 
@@ -151,20 +181,40 @@ impl Part {
     }
 
     pub fn side(self) -> Side {
-        match self.index() {
-            0..=2 => Side::Centre,
-            3..=8 => Side::Left,
+        match self {
+            Part::Head | Part::Torso | Part::Base | Part::Chest => Side::Centre,
+            Part::LUpperArm
+            | Part::LLowerArm
+            | Part::LHand
+            | Part::LUpperLeg
+            | Part::LLowerLeg
+            | Part::LFoot
+            | Part::LToes => Side::Left,
             _ => Side::Right,
         }
     }
 
     /// The same part on the other side; central parts are their own mirror.
     pub fn mirror(self) -> Part {
-        match self.side() {
-            Side::Centre => self,
-            Side::Left => Part::ALL[self.index() + 6],
-            Side::Right => Part::ALL[self.index() - 6],
+        use Part::*;
+        const PAIRS: [(Part, Part); 7] = [
+            (LUpperArm, RUpperArm),
+            (LLowerArm, RLowerArm),
+            (LHand, RHand),
+            (LUpperLeg, RUpperLeg),
+            (LLowerLeg, RLowerLeg),
+            (LFoot, RFoot),
+            (LToes, RToes),
+        ];
+        for (left, right) in PAIRS {
+            if self == left {
+                return right;
+            }
+            if self == right {
+                return left;
+            }
         }
+        self
     }
 }
 
@@ -184,6 +234,9 @@ impl Joint {
         Joint::RHip,
         Joint::RKnee,
         Joint::RAnkle,
+        Joint::Chest,
+        Joint::LToe,
+        Joint::RToe,
     ];
 
     pub fn index(self) -> usize {
@@ -206,6 +259,9 @@ impl Joint {
             Joint::RHip => "r_hip",
             Joint::RKnee => "r_knee",
             Joint::RAnkle => "r_ankle",
+            Joint::Chest => "chest",
+            Joint::LToe => "l_toe",
+            Joint::RToe => "r_toe",
         }
     }
 
@@ -214,10 +270,10 @@ impl Joint {
     }
 
     /// The part this joint moves. Joints are listed in the same order as their parts
-    /// (after the base), so the mapping is by position.
+    /// (skipping the base), so the mapping is by position.
     pub fn child(self) -> Part {
         let index = self.index();
-        if index < 2 {
+        if index < Part::Base.index() {
             Part::ALL[index]
         } else {
             Part::ALL[index + 1]
@@ -307,6 +363,9 @@ mod tests {
             "r_knee",
             "l_ankle",
             "r_ankle",
+            "chest",
+            "l_toe",
+            "r_toe",
         ] {
             assert!(names.contains(&expected), "{expected}");
         }

@@ -27,15 +27,23 @@ pub fn run(args: AnimateArgs) -> anyhow::Result<()> {
     if let (Some(echo), Some(data)) = (&args.echo, &args.motion.data) {
         write_echo(data, echo)?;
     }
+    // A capture plays once at its own rate: one line per captured frame.
+    let rate = motion.frames_per_second(args.frames);
+    let frame_count = match motion.clip.frame_rate {
+        Some(_) => motion.clip.frame_count(rate, 1),
+        None => motion.clip.frame_count(rate, args.cycles),
+    };
     let stdout = std::io::stdout();
     let mut out = std::io::BufWriter::new(stdout.lock());
     let mut posed = PosedBody::default();
-    for frame in 0..motion.clip.frame_count(args.frames, args.cycles) {
-        let pose = motion.pose(frame, args.frames);
-        motion.body.pose_into(&pose, &mut posed);
+    for frame in 0..frame_count {
+        let pose = motion.pose(frame, rate);
+        motion.body.pose_into_grounded(&pose, motion.ground, &mut posed);
         let line = FrameLine {
             frame,
+            time: f64::from(motion.clip.frame_time(frame, rate)),
             angles: Angles(&pose),
+            rotations: Rotations(&pose),
             joints: Joints(&posed),
             base_y: posed.base_y,
             min_y: posed.min_y,
@@ -62,7 +70,10 @@ fn quiet_on_closed_pipe(error: std::io::Error) -> anyhow::Result<()> {
 #[derive(serde::Serialize)]
 struct FrameLine<'a> {
     frame: u64,
+    /// Seconds from the motion's start.
+    time: f64,
     angles: Angles<'a>,
+    rotations: Rotations<'a>,
     joints: Joints<'a>,
     base_y: f32,
     min_y: f32,
@@ -73,15 +84,33 @@ struct Angles<'a>(&'a body::Pose);
 
 impl Serialize for Angles<'_> {
     fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
-        let mut map = serializer.serialize_map(Some(Part::ALL.len()))?;
-        for part in Part::ALL {
-            map.serialize_entry(part.column_name(), &self.0.angle(part, Axis::X))?;
+        let columns = Part::seed_columns();
+        let mut map = serializer.serialize_map(Some(columns.len()))?;
+        for &part in columns {
+            if let Some(name) = part.column_name() {
+                map.serialize_entry(name, &self.0.angle(part, Axis::X))?;
+            }
         }
         map.end()
     }
 }
 
-/// World positions: the base's centre, then the 14 joints.
+/// Every articulation's `[x, y, z]` degrees in our order (Rx · Ry · Rz), named as in clip
+/// files: `base` for the root, then each joint.
+struct Rotations<'a>(&'a body::Pose);
+
+impl Serialize for Rotations<'_> {
+    fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let mut map = serializer.serialize_map(Some(Part::ALL.len()))?;
+        for part in Part::TOP_DOWN {
+            let name = animation::clip_file::articulation_name(part);
+            map.serialize_entry(name, &self.0.rotations[part.index()].to_array())?;
+        }
+        map.end()
+    }
+}
+
+/// World positions: the base's centre, then every joint.
 struct Joints<'a>(&'a PosedBody);
 
 impl Serialize for Joints<'_> {

@@ -1,9 +1,11 @@
 //! The program's inputs for anything that plays the body: who (a profile) and what motion (the
-//! seed's walk built in, a `data.txt`, or a clip file), with the limit checks the user asked for.
+//! seed's walk built in, a `data.txt`, a clip file or a motion capture retargeted onto the
+//! person), with the limit checks the user asked for.
 
-use animation::{check_limits, Clip, LimitMode, SeedWalk};
+use animation::{check_limits, describe_all, Clip, LimitMode, SeedWalk};
 use anyhow::bail;
-use body::{Body, Pose, Profile};
+use body::{Body, Ground, Pose, PosedBody, Profile};
+use glam::Vec3;
 use std::path::{Path, PathBuf};
 
 #[derive(clap::Args, Clone, Debug)]
@@ -14,12 +16,22 @@ pub struct MotionArgs {
     /// A clip file (TOML, see docs/ARCHITECTURE.md).
     #[arg(long, value_name = "FILE")]
     pub clip: Option<PathBuf>,
+    /// How the body meets the floor: contact (the lowest point on the floor; keyframes'
+    /// default) or capture (the root's height as recorded, scaled; captures' default).
+    #[arg(long, value_enum)]
+    pub ground: Option<GroundArg>,
     /// A body profile (TOML) as written by `mannequin body`.
     #[arg(long = "body", value_name = "PROFILE")]
     pub body: Option<PathBuf>,
     /// What to do with joint angles beyond the person's limits.
     #[arg(long, value_enum, default_value = "warn")]
     pub limits: LimitArg,
+}
+
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum GroundArg {
+    Contact,
+    Capture,
 }
 
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -44,29 +56,49 @@ pub struct Motion {
     pub profile: Profile,
     pub body: Body,
     pub clip: Clip,
+    /// How the body meets the floor (the clip's own, unless `--ground` says otherwise).
+    pub ground: Ground,
+    /// Where the view centres: `None` to follow the body (a motion that travels), else the
+    /// middle of the ground the motion covers (one that stays in place, such as a swing, whose
+    /// sway must stay visible).
+    fixed_centre: Option<Vec3>,
 }
 
 impl Motion {
-    /// Loads and checks; `frames_per_second` only serves to name frames in reports.
+    /// Loads and checks; `frames_per_second` names frames in reports for clips without a rate
+    /// of their own.
     pub fn load(args: &MotionArgs, frames_per_second: u32) -> anyhow::Result<Motion> {
         let profile = match &args.body {
             Some(path) => Profile::load(path)?,
             None => Profile::default(),
         };
+        let body = Body::new(profile.size.clone());
         let (clip, source) = load_clip(args)?;
         report_problems(
             &clip,
             &profile,
             &source,
             args.limits.into(),
-            frames_per_second,
+            clip.frame_rate.unwrap_or(frames_per_second),
         )?;
-        let body = Body::new(profile.size.clone());
+        let ground = match args.ground {
+            Some(GroundArg::Contact) => Ground::Contact,
+            Some(GroundArg::Capture) => Ground::Capture,
+            None => clip.ground,
+        };
+        let fixed_centre = fixed_view_centre(&clip, body.standing_height());
         Ok(Motion {
             profile,
             body,
             clip,
+            ground,
+            fixed_centre,
         })
+    }
+
+    /// The rate to play at: the capture's own, or `asked` for keyframes.
+    pub fn frames_per_second(&self, asked: u32) -> u32 {
+        self.clip.frame_rate.unwrap_or(asked)
     }
 
     /// The pose of a frame, held inside the person's clamped limits.
@@ -74,6 +106,20 @@ impl Motion {
         self.clip
             .sample_frame(frame, frames_per_second)
             .clamped(&self.profile.limits)
+    }
+
+    /// The floor point the view centres on for a posed frame of this motion.
+    pub fn view_centre(&self, posed: &PosedBody) -> Vec3 {
+        self.fixed_centre.unwrap_or_else(|| {
+            let base = posed.joint_position(body::Part::Base);
+            Vec3::new(base.x, 0.0, base.z)
+        })
+    }
+
+    /// The body posed and grounded at a frame.
+    pub fn pose_into(&self, frame: u64, frames_per_second: u32, out: &mut PosedBody) {
+        let pose = self.pose(frame, frames_per_second);
+        self.body.pose_into_grounded(&pose, self.ground, out);
     }
 }
 
@@ -85,6 +131,20 @@ pub fn load_clip(args: &MotionArgs) -> anyhow::Result<(Clip, String)> {
         ),
         (None, Some(path)) => (Clip::load(path)?, path.display().to_string()),
         (None, None) => (Clip::seed_walk(), "the built-in seed walk".to_string()),
+    })
+}
+
+/// The middle of the ground a motion covers, unless it travels further than half the body's
+/// height (then the view follows it).
+fn fixed_view_centre(clip: &Clip, stature: f32) -> Option<Vec3> {
+    let (low, high) = clip.keys.iter().fold(
+        (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)),
+        |(low, high), key| (low.min(key.pose.translation), high.max(key.pose.translation)),
+    );
+    let extent = (high - low).max(Vec3::ZERO);
+    (extent.x.max(extent.z) <= 0.5 * stature).then(|| {
+        let middle = (low + high) / 2.0;
+        Vec3::new(middle.x, 0.0, middle.z)
     })
 }
 
@@ -104,10 +164,7 @@ fn report_problems(
     if mode == LimitMode::Off {
         return Ok(());
     }
-    let mut problems: Vec<String> = check_limits(clip, &profile.limits)
-        .iter()
-        .map(|v| v.describe(frames_per_second))
-        .collect();
+    let mut problems = describe_all(&check_limits(clip, &profile.limits), frames_per_second);
     if let Some(gap) = clip.closure_gap() {
         problems.push(gap.to_string());
     }

@@ -167,6 +167,7 @@ impl FromStr for FrameRange {
 
 pub fn run(args: RenderArgs) -> anyhow::Result<()> {
     let motion = Motion::load(&args.motion, FRAMES_PER_KEY)?;
+    let rate = motion.frames_per_second(FRAMES_PER_KEY);
     let output = args.stereo.output();
     let stature = motion.body.standing_height();
     let camera = camera(&args, stature)?;
@@ -197,10 +198,10 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
     let progress = progress_bar(jobs.len() as u64);
     let mut posed = PosedBody::default();
     for job in &jobs {
-        motion
-            .body
-            .pose_into(&motion.pose(job.frame, FRAMES_PER_KEY), &mut posed);
-        let images = renderer.render(&body_scene(&motion.body, &posed), &camera)?;
+        motion.pose_into(job.frame, rate, &mut posed);
+        let centre = motion.view_centre(&posed);
+        let camera = StereoCamera { centre, ..camera };
+        let images = renderer.render(&body_scene(&motion.body, &posed, centre), &camera)?;
         for (image, path) in images.iter().zip(&job.paths) {
             write_png(path, image, existing)?;
         }
@@ -310,7 +311,7 @@ fn eye_paths(path: &Path, pair: bool) -> Vec<PathBuf> {
 }
 
 fn camera(args: &RenderArgs, stature: f32) -> anyhow::Result<StereoCamera> {
-    let defaults = default_camera(stature);
+    let defaults = default_camera(stature, glam::Vec3::ZERO);
     let camera = StereoCamera {
         zero_parallax_z: args.zero_parallax_z,
         eye_separation: args.eye_separation.unwrap_or(defaults.eye_separation),
@@ -333,8 +334,14 @@ fn camera(args: &RenderArgs, stature: f32) -> anyhow::Result<StereoCamera> {
 /// A warning (not an error: the user may want it) when the scene's parallax would be
 /// uncomfortable on a typical monitor.
 fn warn_if_uncomfortable(motion: &Motion, camera: &StereoCamera, args: &RenderArgs, frame: u64) {
-    let posed = motion.body.pose(&motion.pose(frame, FRAMES_PER_KEY));
-    let scene = body_scene(&motion.body, &posed);
+    let mut posed = PosedBody::default();
+    motion.pose_into(frame, motion.frames_per_second(FRAMES_PER_KEY), &mut posed);
+    let centre = motion.view_centre(&posed);
+    let scene = body_scene(&motion.body, &posed, centre);
+    let camera = &StereoCamera {
+        centre,
+        ..*camera
+    };
     let aspect = args.size.width as f32 / args.size.height as f32;
     // Side by side, each eye's image fills half the picture, and so half the screen.
     let (aspect, screen) = match args.stereo {

@@ -2,6 +2,7 @@
 //! a floor and a camera sized to the body. Shared by `mannequin render` and the viewer.
 
 use body::{Body, Part, PosedBody, Side};
+use glam::Vec3;
 use render::{Floor, Primitive, Scene, Shape, StereoCamera};
 
 /// The seed's default body stands about this tall (model units); the renderer's default
@@ -14,7 +15,7 @@ const SEED_STATURE: f32 = 2.6;
 fn part_color(part: Part) -> [f32; 3] {
     match (part, part.side()) {
         (Part::Head, _) => [0.75, 0.42, 0.28],
-        (Part::Torso, _) => [0.10, 0.22, 0.60],
+        (Part::Torso | Part::Chest, _) => [0.10, 0.22, 0.60],
         (Part::Base, _) => [0.08, 0.14, 0.40],
         (_, Side::Left) => [0.12, 0.50, 0.22],
         (_, _) => [0.62, 0.28, 0.06],
@@ -38,8 +39,9 @@ fn shape(shape: body::Shape) -> Shape {
     }
 }
 
-/// The scene of one posed body standing on a floor sized to its stature.
-pub fn body_scene(body: &Body, posed: &PosedBody) -> Scene {
+/// The scene of one posed body standing on a floor sized to its stature, centred on `centre`
+/// (x and z; the view follows a body that travels).
+pub fn body_scene(body: &Body, posed: &PosedBody, centre: Vec3) -> Scene {
     let stature = body.standing_height();
     let scale = stature / SEED_STATURE;
     let floor = Floor::default();
@@ -58,6 +60,7 @@ pub fn body_scene(body: &Body, posed: &PosedBody) -> Scene {
         floor: Some(Floor {
             half_extent: floor.half_extent * scale,
             checker: floor.checker * scale,
+            centre: [centre.x, centre.z],
             ..floor
         }),
         ..Scene::default()
@@ -65,11 +68,13 @@ pub fn body_scene(body: &Body, posed: &PosedBody) -> Scene {
 }
 
 /// The default camera for a body of `stature`: the renderer's default (laid out for the seed's
-/// body) scaled, so any body fills the frame the same way with the same comfortable stereo.
-pub fn default_camera(stature: f32) -> StereoCamera {
+/// body) scaled, so any body fills the frame the same way with the same comfortable stereo;
+/// centred on `centre` (x and z).
+pub fn default_camera(stature: f32, centre: Vec3) -> StereoCamera {
     let scale = stature / SEED_STATURE;
     let camera = StereoCamera::default();
     StereoCamera {
+        centre,
         camera_distance: camera.camera_distance * scale,
         height: camera.height * scale,
         zero_parallax_z: camera.zero_parallax_z * scale,
@@ -109,7 +114,7 @@ mod tests {
     fn the_scene_holds_every_primitive_on_a_floor() {
         let body = Body::new(Profile::default().size);
         let posed = body.pose(&animation::Clip::seed_walk().sample(0.5));
-        let scene = body_scene(&body, &posed);
+        let scene = body_scene(&body, &posed, Vec3::ZERO);
         assert_eq!(scene.primitives.len(), body.part_primitives().len());
         assert!(scene.floor.is_some());
     }
@@ -120,11 +125,11 @@ mod tests {
         let stature = body.standing_height();
         let clip = animation::Clip::seed_walk();
         for frame in (0..160).step_by(10) {
-            let scene = body_scene(&body, &body.pose(&clip.sample_frame(frame, 20)));
+            let scene = body_scene(&body, &body.pose(&clip.sample_frame(frame, 20)), Vec3::ZERO);
             for turn_deg in [0.0, 90.0, 200.0] {
                 let camera = StereoCamera {
                     turn_deg,
-                    ..default_camera(stature)
+                    ..default_camera(stature, Vec3::ZERO)
                 };
                 let depth = scene.depth_range(&camera).unwrap();
                 let report = camera.check_parallax(depth, 16.0 / 9.0, &Screen::default());
@@ -138,8 +143,8 @@ mod tests {
 
     #[test]
     fn the_camera_scales_with_the_body() {
-        let small = default_camera(1.3);
-        let seed = default_camera(SEED_STATURE);
+        let small = default_camera(1.3, Vec3::ZERO);
+        let seed = default_camera(SEED_STATURE, Vec3::ZERO);
         assert!((small.camera_distance * 2.0 - seed.camera_distance).abs() < 1e-5);
         assert!((small.eye_separation * 2.0 - seed.eye_separation).abs() < 1e-6);
         assert_eq!(small.vertical_fov_deg, seed.vertical_fov_deg);

@@ -29,8 +29,11 @@ pub struct Floor {
     pub half_extent: f32,
     /// Linear RGBA.
     pub color: [f32; 4],
-    /// Side of a checker cell, world units (0 = plain).
+    /// Side of a checker cell, world units (0 = plain). The cells are fixed in the world, so a
+    /// floor that moves with its subject still shows the subject travelling over it.
     pub checker: f32,
+    /// World x and z of the square's centre.
+    pub centre: [f32; 2],
 }
 
 impl Default for Floor {
@@ -39,6 +42,7 @@ impl Default for Floor {
             half_extent: 3.0,
             color: [0.45, 0.45, 0.45, 1.0],
             checker: 0.5,
+            centre: [0.0, 0.0],
         }
     }
 }
@@ -51,7 +55,11 @@ impl Floor {
     pub fn primitive(&self) -> Primitive {
         Primitive {
             shape: Shape::Box,
-            transform: Mat4::from_translation(Vec3::new(0.0, -FLOOR_THICKNESS * 0.5, 0.0))
+            transform: Mat4::from_translation(Vec3::new(
+                self.centre[0],
+                -FLOOR_THICKNESS * 0.5,
+                self.centre[1],
+            ))
                 * Mat4::from_scale(Vec3::new(
                     self.half_extent,
                     FLOOR_THICKNESS * 0.5,
@@ -87,7 +95,7 @@ impl Scene {
     /// floor from its far edge to where the lower edge of the view meets it. `None` for an
     /// empty scene.
     pub fn depth_range(&self, camera: &StereoCamera) -> Option<DepthRange> {
-        let turn = Mat4::from_rotation_y(camera.turn_deg.to_radians());
+        let turn = camera.world_to_stage();
         let corners = self.primitives.iter().flat_map(|p| {
             let matrix = turn * p.transform;
             (0..8).map(move |i| {
@@ -101,10 +109,15 @@ impl Scene {
         });
         let floor = self.floor.iter().flat_map(|floor| {
             // The turned square's farthest corner, and the nearest floor point in view.
-            let reach = floor.half_extent * std::f32::consts::SQRT_2;
+            let [x, z] = floor.centre;
+            let h = floor.half_extent;
+            let (far, near) = [(-h, -h), (-h, h), (h, -h), (h, h)]
+                .iter()
+                .map(|(dx, dz)| turn.transform_point3(Vec3::new(x + dx, 0.0, z + dz)).z)
+                .fold((f32::MAX, f32::MIN), |(lo, hi), z| (lo.min(z), hi.max(z)));
             let lowest_ray = (camera.vertical_fov_deg.to_radians() * 0.5).tan();
             let nearest_seen = camera.camera_distance - camera.height.max(0.0) / lowest_ray;
-            [-reach, nearest_seen.min(reach)]
+            [far, nearest_seen.min(near)]
         });
         corners
             .chain(floor)

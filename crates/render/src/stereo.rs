@@ -77,6 +77,9 @@ pub struct StereoCamera {
     /// Turns the world about the y axis through the origin before viewing (the seed's
     /// rotation), degrees; positive turns the body's front (+z) toward +x.
     pub turn_deg: f32,
+    /// The world point the view is centred on and turns about (x and z; y is ignored): moved
+    /// to follow a subject that travels.
+    pub centre: Vec3,
     /// Near and far clipping distances from the camera.
     pub near: f32,
     pub far: f32,
@@ -95,6 +98,7 @@ impl Default for StereoCamera {
             balance: 1.0,
             vertical_fov_deg: 30.0,
             turn_deg: 0.0,
+            centre: Vec3::ZERO,
             near: 0.1,
             far: 50.0,
         }
@@ -179,6 +183,8 @@ impl StereoCamera {
             self.balance,
             self.vertical_fov_deg,
             self.turn_deg,
+            self.centre.x,
+            self.centre.z,
             self.near,
             self.far,
         ];
@@ -233,15 +239,17 @@ impl StereoCamera {
         view.sign() * self.separation() * 0.5
     }
 
-    /// The world turned by `turn_deg` about y.
-    fn turn(&self) -> Mat4 {
+    /// The world moved so `centre` (on the floor) is at the origin, then turned by `turn_deg`
+    /// about y: where the camera's own layout applies.
+    pub fn world_to_stage(&self) -> Mat4 {
         Mat4::from_rotation_y(self.turn_deg.to_radians())
+            * Mat4::from_translation(Vec3::new(-self.centre.x, 0.0, -self.centre.z))
     }
 
     /// Where a world point lands on the zero-parallax plane for a view, relative to the
     /// window's centre: the seed's projection (x', y'), world units.
     pub fn plane_position(&self, view: View, point: Vec3) -> Vec2 {
-        let p = self.turn().transform_point3(point);
+        let p = self.world_to_stage().transform_point3(point);
         let d = self.plane_distance();
         let s = self.eye_offset(view);
         let depth = self.camera_distance - p.z;
@@ -351,7 +359,7 @@ impl StereoCamera {
     /// projection is at the origin looking toward −z.
     pub fn view_matrix(&self, view: View) -> Mat4 {
         let eye = Vec3::new(self.eye_offset(view), self.height, self.camera_distance);
-        Mat4::from_translation(-eye) * self.turn()
+        Mat4::from_translation(-eye) * self.world_to_stage()
     }
 
     /// The off-axis projection of a view, to Vulkan clip space (y down, depth 0 at `near`

@@ -72,6 +72,8 @@ struct App {
     ui_repaint_at: Option<Instant>,
     modifiers: ModifiersState,
     posed: PosedBody,
+    /// The floor point the view is centred on (it follows a travelling body).
+    view_centre: glam::Vec3,
     scene: Scene,
     pairs_shown: u64,
     publisher: Publisher,
@@ -134,6 +136,7 @@ impl App {
             ui_repaint_at: None,
             modifiers: ModifiersState::empty(),
             posed: PosedBody::default(),
+            view_centre: glam::Vec3::ZERO,
             scene: Scene::default(),
             pairs_shown: 0,
             publisher,
@@ -302,9 +305,10 @@ impl App {
                 self.controls.advance(cycle);
             }
             self.pairs_shown += 1;
-            let pose = self.motion.pose(self.controls.frame, self.controls.frames);
-            self.motion.body.pose_into(&pose, &mut self.posed);
-            self.scene = body_scene(&self.motion.body, &self.posed);
+            self.motion
+                .pose_into(self.controls.frame, self.controls.frames, &mut self.posed);
+            self.view_centre = self.motion.view_centre(&self.posed);
+            self.scene = body_scene(&self.motion.body, &self.posed, self.view_centre);
         }
         let camera = self.camera(mode, extent);
         let scene_done = Instant::now();
@@ -372,7 +376,7 @@ impl App {
         let aspect = width.max(1) as f32 / extent.height.max(1) as f32;
         let base = StereoCamera {
             turn_deg: self.controls.rotation_degrees,
-            ..default_camera(self.motion.body.standing_height())
+            ..default_camera(self.motion.body.standing_height(), self.view_centre)
         };
         let depth = self.scene.depth_range(&base).unwrap_or(DepthRange {
             nearest_z: base.zero_parallax_z,
