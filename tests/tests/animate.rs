@@ -7,9 +7,12 @@ const ANGLE_NAMES: [&str; 15] = [
     "head", "upbody", "lobody", "l_uparm", "l_loarm", "l_hand", "l_upleg", "l_loleg", "l_foot",
     "r_uparm", "r_loarm", "r_hand", "r_upleg", "r_loleg", "r_foot",
 ];
-const JOINT_NAMES: [&str; 15] = [
+const JOINT_NAMES: [&str; 18] = [
     "base",
     "waist",
+    "chest",
+    "l_toe",
+    "r_toe",
     "neck",
     "l_shoulder",
     "r_shoulder",
@@ -59,7 +62,15 @@ fn seed_walk_by_default_with_every_name() {
             ANGLE_NAMES
         );
         let joints = line["joints"].as_object().unwrap();
-        assert_eq!(joints.len(), 15);
+        assert_eq!(joints.len(), JOINT_NAMES.len());
+        // The seed's table has no column for the new joints: they stay at rest.
+        for new in ["chest", "l_toe", "r_toe"] {
+            assert_eq!(
+                line["rotations"][new],
+                serde_json::json!([0.0, 0.0, 0.0]),
+                "{new}"
+            );
+        }
         for name in JOINT_NAMES {
             assert!(joints.contains_key(name), "{name}");
         }

@@ -157,7 +157,9 @@ mod tests {
             key.pose.set_angle(body::Part::RLowerLeg, Axis::Y, -2.0);
             key.pose.set_angle(body::Part::LToes, Axis::Z, 1.0);
         }
-        clip.keys[4].pose.set_angle(body::Part::LLowerLeg, Axis::Y, 9.0);
+        clip.keys[4]
+            .pose
+            .set_angle(body::Part::LLowerLeg, Axis::Y, 9.0);
         let violations = check_limits(&clip, &JointLimits::default());
         assert!(violations.len() > 20);
         let lines = describe_all(&violations, 20);

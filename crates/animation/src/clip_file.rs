@@ -142,9 +142,8 @@ impl Clip {
                     continue;
                 }
                 if name.get_ref() == "translation" {
-                    pose.translation = axis_values(value.get_ref(), "distance").map_err(|m| {
-                        invalid(value.span(), format!("translation: {m}"))
-                    })?;
+                    pose.translation = axis_values(value.get_ref(), "distance")
+                        .map_err(|m| invalid(value.span(), format!("translation: {m}")))?;
                     continue;
                 }
                 let part = part_for_name(name.get_ref()).ok_or_else(|| {
@@ -157,9 +156,10 @@ impl Clip {
                         ),
                     )
                 })?;
-                pose.rotations[part.index()] = axis_values(value.get_ref(), "degrees").map_err(|message| {
-                    invalid(value.span(), format!("{}: {message}", name.get_ref()))
-                })?;
+                pose.rotations[part.index()] =
+                    axis_values(value.get_ref(), "degrees").map_err(|message| {
+                        invalid(value.span(), format!("{}: {message}", name.get_ref()))
+                    })?;
             }
             let (time, span) = match time {
                 Some(t) => t,

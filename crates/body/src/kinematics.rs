@@ -133,6 +133,27 @@ impl Body {
         &self.size
     }
 
+    /// Where a part's joint sits in its parent's frame (the base's is the origin).
+    pub fn rest_offset(&self, part: Part) -> Vec3 {
+        self.offsets[part.index()].into()
+    }
+
+    /// The far end of a part that ends a chain (the top of the head, the hand's end, the tips of
+    /// the toes on the sole), in the part's frame; `None` for parts that other parts hang from.
+    pub fn end_site(&self, part: Part) -> Option<Vec3> {
+        let g = |m| self.size.get(m);
+        match part {
+            Part::Head => Some(Vec3::new(0.0, g(M::HeadJointSize) + g(M::HeadHeight), 0.0)),
+            Part::LHand | Part::RHand => {
+                Some(Vec3::new(0.0, -(g(M::HandJointSize) + g(M::Hand)), 0.0))
+            }
+            Part::LToes | Part::RToes => {
+                Some(Vec3::new(0.0, -g(M::FootHeight) / 2.0, g(M::ToeLength)))
+            }
+            _ => None,
+        }
+    }
+
     /// The rest primitives in part frames.
     pub fn part_primitives(&self) -> &[PartPrimitive] {
         &self.primitives
@@ -562,8 +583,10 @@ mod tests {
     #[test]
     fn capture_grounding_keeps_the_recorded_height_and_contact_only_the_horizontal() {
         let body = body();
-        let mut pose = Pose::default();
-        pose.translation = Vec3::new(0.5, 0.3, -2.0);
+        let pose = Pose {
+            translation: Vec3::new(0.5, 0.3, -2.0),
+            ..Pose::default()
+        };
         let mut out = PosedBody::default();
         body.pose_into_grounded(&pose, Ground::Capture, &mut out);
         let rest = posed(&[]).joint_position(Part::Base);
@@ -572,7 +595,10 @@ mod tests {
         assert!((out.min_y - 0.3).abs() < 1e-5 && (out.base_y - 0.3).abs() < 1e-5);
         body.pose_into_grounded(&pose, Ground::Contact, &mut out);
         let base = out.joint_position(Part::Base);
-        assert!((base - rest - Vec3::new(0.5, 0.0, -2.0)).length() < 1e-5, "{base}");
+        assert!(
+            (base - rest - Vec3::new(0.5, 0.0, -2.0)).length() < 1e-5,
+            "{base}"
+        );
         assert!(out.min_y.abs() < 1e-5);
     }
 

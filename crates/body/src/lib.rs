@@ -17,4 +17,4 @@ pub use limits::{JointLimit, JointLimits, Range};
 pub use pose::Pose;
 pub use profile::{Profile, ProfileError};
 pub use size::{BodySize, Measure};
-pub use skeleton::{Axis, Joint, Part, Side};
+pub use skeleton::{Axis, Joint, Part, Side, JOINT_COUNT, PART_COUNT};

@@ -38,7 +38,9 @@ pub fn run(args: AnimateArgs) -> anyhow::Result<()> {
     let mut posed = PosedBody::default();
     for frame in 0..frame_count {
         let pose = motion.pose(frame, rate);
-        motion.body.pose_into_grounded(&pose, motion.ground, &mut posed);
+        motion
+            .body
+            .pose_into_grounded(&pose, motion.ground, &mut posed);
         let line = FrameLine {
             frame,
             time: f64::from(motion.clip.frame_time(frame, rate)),

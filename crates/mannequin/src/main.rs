@@ -2,6 +2,7 @@
 
 mod animate_cmd;
 mod body_cmd;
+mod convert_cmd;
 mod emitter_cmd;
 mod motion;
 mod output;
@@ -26,6 +27,8 @@ struct Cli {
 enum Command {
     /// Print the animated pose of every frame as JSON Lines.
     Animate(animate_cmd::AnimateArgs),
+    /// Convert a motion between BVH, clip TOML and the seed's data.txt, on a person's body.
+    Convert(convert_cmd::ConvertArgs),
     /// Body profiles: print the default, build one from stature, check a file.
     #[command(subcommand)]
     Body(body_cmd::BodyCommand),
@@ -54,6 +57,7 @@ fn main() -> std::process::ExitCode {
     let result = match cli.command {
         Command::Animate(args) => animate_cmd::run(args),
         Command::Body(cmd) => body_cmd::run(cmd),
+        Command::Convert(args) => convert_cmd::run(args),
         Command::Render(args) => render_cmd::run(args),
         Command::View(args) => view::run(args),
         Command::Emitter(cmd) => emitter_cmd::run(cmd),

@@ -3,19 +3,27 @@
 //! person), with the limit checks the user asked for.
 
 use animation::{check_limits, describe_all, Clip, LimitMode, SeedWalk};
-use anyhow::bail;
+use anyhow::{bail, Context as _};
 use body::{Body, Ground, Pose, PosedBody, Profile};
 use glam::Vec3;
 use std::path::{Path, PathBuf};
 
 #[derive(clap::Args, Clone, Debug)]
 pub struct MotionArgs {
+    /// A motion: a BVH capture (retargeted onto the body), a clip (TOML) or the seed's
+    /// `data.txt`, told apart by content.
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["data", "clip"])]
+    pub motion: Option<PathBuf>,
     /// A keyframe file in the seed's `data.txt` format (5 lines × 15 angles).
     #[arg(long, value_name = "FILE", conflicts_with = "clip")]
     pub data: Option<PathBuf>,
     /// A clip file (TOML, see docs/ARCHITECTURE.md).
     #[arg(long, value_name = "FILE")]
     pub clip: Option<PathBuf>,
+    /// For a BVH capture: which of its joints drives which of ours (TOML, "their joint" =
+    /// "our joint"); built-in maps for CMU, Mixamo and Daz names, a heuristic otherwise.
+    #[arg(long, value_name = "FILE", requires = "motion")]
+    pub map: Option<PathBuf>,
     /// How the body meets the floor: contact (the lowest point on the floor; keyframes'
     /// default) or capture (the root's height as recorded, scaled; captures' default).
     #[arg(long, value_enum)]
@@ -73,7 +81,7 @@ impl Motion {
             None => Profile::default(),
         };
         let body = Body::new(profile.size.clone());
-        let (clip, source) = load_clip(args)?;
+        let (clip, source) = load_clip(args, &body)?;
         report_problems(
             &clip,
             &profile,
@@ -123,7 +131,37 @@ impl Motion {
     }
 }
 
-pub fn load_clip(args: &MotionArgs) -> anyhow::Result<(Clip, String)> {
+/// What a motion file holds, told from its first words.
+enum MotionKind {
+    Bvh,
+    SeedData,
+    Clip,
+}
+
+fn motion_kind(path: &Path, text: &str) -> anyhow::Result<MotionKind> {
+    let first = text.split_whitespace().next().unwrap_or("");
+    if first.eq_ignore_ascii_case("HIERARCHY") {
+        Ok(MotionKind::Bvh)
+    } else if !first.is_empty() && first.parse::<f64>().is_ok() {
+        Ok(MotionKind::SeedData)
+    } else if text.contains("[[key]]") {
+        Ok(MotionKind::Clip)
+    } else {
+        bail!(
+            "{}: not a motion file: expected a BVH capture (starting with HIERARCHY), a clip \
+             (TOML with [[key]] tables) or the seed's data.txt (5 lines of 15 numbers)",
+            path.display()
+        )
+    }
+}
+
+pub fn load_clip(args: &MotionArgs, body: &Body) -> anyhow::Result<(Clip, String)> {
+    if let Some(path) = &args.motion {
+        return Ok((
+            load_motion(path, args.map.as_deref(), body)?,
+            path.display().to_string(),
+        ));
+    }
     Ok(match (&args.data, &args.clip) {
         (Some(path), _) => (
             SeedWalk::load(path)?.to_clip(&file_stem(path)),
@@ -134,12 +172,51 @@ pub fn load_clip(args: &MotionArgs) -> anyhow::Result<(Clip, String)> {
     })
 }
 
+/// Any motion file, by content; a capture is retargeted onto `body`.
+pub fn load_motion(path: &Path, map: Option<&Path>, body: &Body) -> anyhow::Result<Clip> {
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("{}: cannot read the motion", path.display()))?;
+    Ok(match motion_kind(path, &text)? {
+        MotionKind::SeedData => SeedWalk::parse(&text, path)?.to_clip(&file_stem(path)),
+        MotionKind::Clip => Clip::parse_toml(&text, path)?,
+        MotionKind::Bvh => {
+            let bvh = mocap::read(text.as_bytes(), &path.display().to_string())?;
+            let joint_map = match map {
+                Some(map) => mocap::JointMap::load(map, bvh.skeleton())?,
+                None => mocap::JointMap::detect(bvh.skeleton())
+                    .with_context(|| format!("{}: retargeting", path.display()))?,
+            };
+            let retargeted = mocap::retarget(&bvh, joint_map, body, &file_stem(path))
+                .with_context(|| format!("{}: retargeting", path.display()))?;
+            if retargeted.skipped_reference_frame {
+                tracing::info!(
+                    "{}: frame 0 is a reference pose (a jump to frame 1 far beyond the motion's own); it is left out",
+                    path.display()
+                );
+            }
+            tracing::info!(
+                "{}: {} frames at {} Hz, joints mapped by the {} map",
+                path.display(),
+                retargeted.clip.keys.len(),
+                retargeted.clip.frame_rate.unwrap_or(0),
+                retargeted.map.kind
+            );
+            retargeted.clip
+        }
+    })
+}
+
 /// The middle of the ground a motion covers, unless it travels further than half the body's
 /// height (then the view follows it).
 fn fixed_view_centre(clip: &Clip, stature: f32) -> Option<Vec3> {
     let (low, high) = clip.keys.iter().fold(
         (Vec3::splat(f32::MAX), Vec3::splat(f32::MIN)),
-        |(low, high), key| (low.min(key.pose.translation), high.max(key.pose.translation)),
+        |(low, high), key| {
+            (
+                low.min(key.pose.translation),
+                high.max(key.pose.translation),
+            )
+        },
     );
     let extent = (high - low).max(Vec3::ZERO);
     (extent.x.max(extent.z) <= 0.5 * stature).then(|| {

@@ -338,10 +338,7 @@ fn warn_if_uncomfortable(motion: &Motion, camera: &StereoCamera, args: &RenderAr
     motion.pose_into(frame, motion.frames_per_second(FRAMES_PER_KEY), &mut posed);
     let centre = motion.view_centre(&posed);
     let scene = body_scene(&motion.body, &posed, centre);
-    let camera = &StereoCamera {
-        centre,
-        ..*camera
-    };
+    let camera = &StereoCamera { centre, ..*camera };
     let aspect = args.size.width as f32 / args.size.height as f32;
     // Side by side, each eye's image fills half the picture, and so half the screen.
     let (aspect, screen) = match args.stereo {

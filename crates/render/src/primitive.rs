@@ -59,12 +59,11 @@ impl Floor {
                 self.centre[0],
                 -FLOOR_THICKNESS * 0.5,
                 self.centre[1],
-            ))
-                * Mat4::from_scale(Vec3::new(
-                    self.half_extent,
-                    FLOOR_THICKNESS * 0.5,
-                    self.half_extent,
-                )),
+            )) * Mat4::from_scale(Vec3::new(
+                self.half_extent,
+                FLOOR_THICKNESS * 0.5,
+                self.half_extent,
+            )),
             color: self.color,
         }
     }

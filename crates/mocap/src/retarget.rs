@@ -1,0 +1,335 @@
+//! Retargeting: a source skeleton's motion onto a [`Body`] of any size.
+//!
+//! Rest poses differ (CMU's arms out, T-poses, our arms down), so raw local angles are never
+//! copied. Each of our parts takes the world orientation of the source joint mapped to it,
+//! corrected by the fixed rotation between the two rests (found from the rest segment
+//! directions), and then turned so that its segment points exactly where the source's segment
+//! points at that frame (through any source joints we have no part for). Local angles follow
+//! from the world orientations. The root travels as the source's, scaled by the ratio of hip
+//! heights; its height is the capture's own, offset once so the lowest point of the whole motion
+//! touches the floor.
+
+use crate::bvh::{Bvh, WorldPose};
+use crate::joint_map::JointMap;
+use animation::{Clip, Keyframe, Repeat};
+use body::{Body, Ground, Part, Pose, PosedBody};
+use glam::{EulerRot, Mat3, Quat, Vec3};
+
+/// A motion on our body, ready to play: the clip carries the capture's rate (rounded to whole
+/// frames per second) and plays at the capture's own height.
+#[derive(Clone, Debug)]
+pub struct Retargeted {
+    pub clip: Clip,
+    /// The first frame was a reference pose (CMU's T-pose) and was left out.
+    pub skipped_reference_frame: bool,
+    pub map: JointMap,
+    /// The one fixed rotation from the source's world to ours (its left, up and forward to our
+    /// +x, +y and +z).
+    pub source_to_ours: Mat3,
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum RetargetError {
+    #[error("the motion has no frames")]
+    Empty,
+    #[error("the frame time must be a positive number of seconds, got {0}")]
+    FrameTime(f64),
+    #[error("{0}")]
+    Skeleton(String),
+}
+
+/// Our segment for a part: its own joint to the next joint down the chain (leaf parts have none
+/// and follow their source joint's orientation only).
+fn segment_child(part: Part) -> Option<Part> {
+    Some(match part {
+        Part::Torso => Part::Chest,
+        Part::Chest => Part::Head,
+        Part::LUpperArm => Part::LLowerArm,
+        Part::LLowerArm => Part::LHand,
+        Part::RUpperArm => Part::RLowerArm,
+        Part::RLowerArm => Part::RHand,
+        Part::LUpperLeg => Part::LLowerLeg,
+        Part::LLowerLeg => Part::LFoot,
+        Part::LFoot => Part::LToes,
+        Part::RUpperLeg => Part::RLowerLeg,
+        Part::RLowerLeg => Part::RFoot,
+        Part::RFoot => Part::RToes,
+        _ => return None,
+    })
+}
+
+/// An orthonormal frame with `primary` as its first axis and `secondary` (made perpendicular) as
+/// its second; `secondary` is swapped for another axis when the two are nearly parallel.
+fn frame_of(primary: Vec3, secondary: Vec3) -> Mat3 {
+    let x = primary.normalize_or(Vec3::X);
+    let mut helper = secondary;
+    if x.cross(helper).length_squared() < 1e-4 {
+        helper = if x.y.abs() < 0.9 { Vec3::Y } else { Vec3::Z };
+    }
+    let z = x.cross(helper).normalize();
+    let y = z.cross(x);
+    Mat3::from_cols(x, y, z)
+}
+
+/// The twist reference for a segment: the body's forward axis, or up for segments along it.
+fn twist_reference(direction: Vec3) -> Vec3 {
+    if direction.normalize_or(Vec3::Y).z.abs() > 0.8 {
+        Vec3::Y
+    } else {
+        Vec3::Z
+    }
+}
+
+/// The rotation taking our rest frame of a segment to the source's rest frame of it.
+fn rest_correction(ours: Vec3, theirs: Vec3, reference: Vec3) -> Mat3 {
+    frame_of(theirs, reference) * frame_of(ours, reference).transpose()
+}
+
+struct Setup {
+    map: JointMap,
+    /// Source world → our world.
+    world: Mat3,
+    /// Our rest frame → the source's, per part.
+    rest: [Mat3; body::PART_COUNT],
+    /// Source world length → our length.
+    scale: f32,
+}
+
+fn hip_line(map: &JointMap, pose: &WorldPose) -> Option<Vec3> {
+    let left = pose.position(map.source(Part::LUpperLeg)?)?;
+    let right = pose.position(map.source(Part::RUpperLeg)?)?;
+    Some(left - right)
+}
+
+fn our_rest_directions(posed: &PosedBody) -> [Vec3; body::PART_COUNT] {
+    let mut directions = [Vec3::ZERO; body::PART_COUNT];
+    for part in Part::ALL {
+        if let Some(child) = segment_child(part) {
+            directions[part.index()] = posed.joint_position(child) - posed.joint_position(part);
+        }
+    }
+    directions[Part::Base.index()] =
+        posed.joint_position(Part::LUpperLeg) - posed.joint_position(Part::RUpperLeg);
+    directions
+}
+
+fn setup(source: &Bvh, map: JointMap, body: &Body) -> Result<Setup, RetargetError> {
+    let rest = source.skeleton().rest_pose();
+    let at = |part: Part| map.source(part).and_then(|j| rest.position(j));
+    let (Some(base), Some(head), Some(left)) = (
+        at(Part::Base),
+        at(Part::Head).or(at(Part::Chest)).or(at(Part::Torso)),
+        hip_line(&map, &rest),
+    ) else {
+        return Err(RetargetError::Skeleton(
+            "the source skeleton needs a root, a spine or head above it, and two hips".into(),
+        ));
+    };
+    // The source's left, up and forward become our +x, +y and +z.
+    let source_axes = frame_of(left, head - base);
+    let (x, y, z) = (source_axes.x_axis, source_axes.y_axis, source_axes.z_axis);
+    if y.dot(head - base) <= 0.0 {
+        return Err(RetargetError::Skeleton(
+            "the source's rest pose does not stand upright (head below the root)".into(),
+        ));
+    }
+    let world = Mat3::from_cols(x, y, z).transpose();
+
+    let standing = body.pose(&Pose::default());
+    let ours = our_rest_directions(&standing);
+    let mut corrections = [Mat3::IDENTITY; body::PART_COUNT];
+    for part in Part::TOP_DOWN {
+        let inherited = part
+            .parent()
+            .map_or(Mat3::IDENTITY, |p| corrections[p.index()]);
+        let theirs = match (part, segment_child(part)) {
+            (Part::Base, _) => hip_line(&map, &rest),
+            (_, Some(child)) => at(child).zip(at(part)).map(|(c, j)| c - j),
+            _ => None,
+        };
+        corrections[part.index()] = match theirs {
+            Some(theirs) if at(part).is_some() => {
+                let theirs = world * theirs;
+                let ours = ours[part.index()];
+                let reference = if part == Part::Base {
+                    Vec3::Y
+                } else {
+                    twist_reference(ours)
+                };
+                rest_correction(ours, theirs, reference)
+            }
+            // A leaf, or a part with no source: its rest continues its parent's.
+            _ => inherited,
+        };
+    }
+
+    // Hip height over the lowest point of the rest skeleton, both in their own units.
+    let up = |p: Vec3| (world * p).y;
+    let lowest = rest
+        .joints
+        .iter()
+        .map(|t| t.translation)
+        .chain(rest.end_sites.iter().flatten().copied())
+        .map(up)
+        .fold(f32::INFINITY, f32::min);
+    let hips = match (at(Part::LUpperLeg), at(Part::RUpperLeg)) {
+        (Some(l), Some(r)) => up((l + r) / 2.0),
+        _ => up(base),
+    };
+    let source_hip_height = hips - lowest;
+    let our_hip_height = (standing.joint_position(Part::LUpperLeg).y
+        + standing.joint_position(Part::RUpperLeg).y)
+        / 2.0;
+    if !(source_hip_height.is_finite() && source_hip_height > 0.0) {
+        return Err(RetargetError::Skeleton(
+            "the source's hips are not above its feet in the rest pose".into(),
+        ));
+    }
+    Ok(Setup {
+        map,
+        world,
+        rest: corrections,
+        scale: our_hip_height / source_hip_height,
+    })
+}
+
+/// Our world orientation of every part at one source frame.
+fn part_orientations(
+    setup: &Setup,
+    frame: &WorldPose,
+    ours: &[Vec3; body::PART_COUNT],
+) -> [Mat3; body::PART_COUNT] {
+    let world_t = setup.world.transpose();
+    let mut orientations = [Mat3::IDENTITY; body::PART_COUNT];
+    let at = |part: Part| setup.map.source(part).and_then(|j| frame.position(j));
+    for part in Part::TOP_DOWN {
+        let parent = part
+            .parent()
+            .map_or(Mat3::IDENTITY, |p| orientations[p.index()]);
+        let Some(joint) = setup.map.source(part) else {
+            orientations[part.index()] = parent; // at rest relative to its parent
+            continue;
+        };
+        let source_rotation = Mat3::from_quat(frame.orientation(joint).unwrap_or_default());
+        let transferred = setup.world * source_rotation * world_t * setup.rest[part.index()];
+        let target = match (part, segment_child(part)) {
+            (Part::Base, _) => hip_line(&setup.map, frame),
+            (_, Some(child)) => at(child).zip(at(part)).map(|(c, j)| c - j),
+            _ => None,
+        };
+        orientations[part.index()] = match target {
+            Some(target) => {
+                let from = (transferred * ours[part.index()]).normalize_or_zero();
+                let to = (setup.world * target).normalize_or_zero();
+                Mat3::from_quat(Quat::from_rotation_arc(from, to)) * transferred
+            }
+            None => transferred,
+        };
+    }
+    orientations
+}
+
+/// Degrees of a local rotation in our order (Rx · Ry · Rz), each axis unwrapped to lie within
+/// 180° of the previous frame's so interpolation never spins the long way round.
+fn local_degrees(local: Mat3, previous: Vec3) -> Vec3 {
+    let (x, y, z) = local.to_euler(EulerRot::XYZ);
+    let degrees = Vec3::new(x, y, z) * (180.0 / std::f32::consts::PI);
+    let unwrap = |value: f32, before: f32| value + 360.0 * ((before - value) / 360.0).round();
+    Vec3::new(
+        unwrap(degrees.x, previous.x),
+        unwrap(degrees.y, previous.y),
+        unwrap(degrees.z, previous.z),
+    )
+}
+
+/// CMU's conversions start with a T-pose reference frame: a jump to frame 1 far larger than
+/// any later frame-to-frame motion.
+fn first_frame_is_reference(source: &Bvh) -> bool {
+    let poses: Vec<WorldPose> = (0..3).filter_map(|f| source.world_pose(f)).collect();
+    if source.frame_count() < 4 || poses.len() < 3 {
+        return false;
+    }
+    let largest_move = |a: &WorldPose, b: &WorldPose| {
+        a.joints
+            .iter()
+            .zip(&b.joints)
+            .map(|(p, q)| p.translation.distance(q.translation))
+            .fold(0.0f32, f32::max)
+    };
+    let first = largest_move(&poses[0], &poses[1]);
+    let next = largest_move(&poses[1], &poses[2]);
+    first > 20.0 * next.max(1e-6) && first > 1e-3
+}
+
+/// Retargets every frame of `source` onto `body`.
+pub fn retarget(
+    source: &Bvh,
+    map: JointMap,
+    body: &Body,
+    name: &str,
+) -> Result<Retargeted, RetargetError> {
+    let frame_time = source.frame_time();
+    if !(frame_time.is_finite() && frame_time > 0.0) {
+        return Err(RetargetError::FrameTime(frame_time));
+    }
+    if source.frame_count() == 0 {
+        return Err(RetargetError::Empty);
+    }
+    let setup = setup(source, map, body)?;
+    let skipped_reference_frame = first_frame_is_reference(source);
+    let first = usize::from(skipped_reference_frame);
+    let ours = our_rest_directions(&body.pose(&Pose::default()));
+    let mut frame = WorldPose::default();
+    let mut keys = Vec::with_capacity(source.frame_count() - first);
+    let mut origin = None;
+    let mut previous = Pose::default();
+    for index in first..source.frame_count() {
+        source.world_pose_into(index, &mut frame);
+        let orientations = part_orientations(&setup, &frame, &ours);
+        let mut pose = Pose::default();
+        for part in Part::ALL {
+            let parent = part
+                .parent()
+                .map_or(Mat3::IDENTITY, |p| orientations[p.index()]);
+            let local = parent.transpose() * orientations[part.index()];
+            pose.rotations[part.index()] = local_degrees(local, previous.rotations[part.index()]);
+        }
+        let root = setup.world
+            * setup
+                .map
+                .source(Part::Base)
+                .and_then(|j| frame.position(j))
+                .unwrap_or_default();
+        let origin = *origin.get_or_insert(root);
+        pose.translation = (root - Vec3::new(origin.x, 0.0, origin.z)) * setup.scale;
+        previous = pose;
+        keys.push(Keyframe {
+            time: ((index - first) as f64 * frame_time) as f32,
+            pose,
+        });
+    }
+    // The capture's heights, offset once so that the lowest point of the motion is on the floor.
+    let standing_base = body.pose(&Pose::default()).joint_position(Part::Base).y;
+    let mut posed = PosedBody::default();
+    let mut lowest = f32::INFINITY;
+    for key in &mut keys {
+        key.pose.translation.y -= standing_base;
+        body.pose_into_grounded(&key.pose, Ground::Capture, &mut posed);
+        lowest = lowest.min(posed.min_y);
+    }
+    for key in &mut keys {
+        key.pose.translation.y -= lowest;
+    }
+    Ok(Retargeted {
+        clip: Clip {
+            name: name.to_string(),
+            repeat: Repeat::Once,
+            keys,
+            frame_rate: Some((1.0 / frame_time).round().clamp(1.0, 100_000.0) as u32),
+            ground: Ground::Capture,
+        },
+        skipped_reference_frame,
+        map: setup.map,
+        source_to_ours: setup.world,
+    })
+}
