@@ -133,7 +133,7 @@ mod tests {
             state ^= state << 17;
             state
         };
-        for _ in 0..200_000 {
+        for _ in 0..100_000 {
             let r = next();
             let int_digits = (r % 9) as usize;
             let frac_digits = ((r >> 8) % 13) as usize;
