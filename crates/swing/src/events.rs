@@ -143,7 +143,7 @@ impl Events {
         };
         let mid_backswing = (takeaway..top).find(|&i| arm_rise(i) >= 0.0).unwrap_or(top);
         let mid_downswing = (top..impact).find(|&i| arm_rise(i) < 0.0).unwrap_or(impact);
-        Ok(Events {
+        Ok(Events::from_frames([
             address,
             takeaway,
             mid_backswing,
@@ -151,7 +151,7 @@ impl Events {
             mid_downswing,
             impact,
             finish,
-        })
+        ]))
     }
 
     /// Events read from a TOML file of `name = frame` lines: every event named, frames in swing
@@ -223,8 +223,13 @@ impl Events {
                 ));
             }
         }
-        let [address, takeaway, mid_backswing, top, mid_downswing, impact, finish] = ordered;
-        Ok(Events {
+        Ok(Events::from_frames(ordered))
+    }
+
+    /// The events from their frames in [`EVENT_NAMES`] order.
+    pub fn from_frames(frames: [usize; 7]) -> Events {
+        let [address, takeaway, mid_backswing, top, mid_downswing, impact, finish] = frames;
+        Events {
             address,
             takeaway,
             mid_backswing,
@@ -232,7 +237,7 @@ impl Events {
             mid_downswing,
             impact,
             finish,
-        })
+        }
     }
 }
 
