@@ -321,3 +321,58 @@ body save ann-again.toml
         "{errors:?}"
     );
 }
+
+/// A capture in the viewer: opened from a script, paused, moved by the time slider and stepped
+/// one frame at a time; the picture changes with the frame and comes back with it.
+#[test]
+fn a_capture_steps_frame_by_frame() {
+    let Some(walk) = e2e::fixture("mocap/cmu-07_01-walk.bvh") else {
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let script = write_script(
+        dir.path(),
+        &format!(
+            "stereo mode mono
+motion load {}
+pause
+seek 1.0
+wait 2
+screenshot at_1s.png
+step 12
+wait 2
+screenshot later.png
+step -12
+wait 2
+screenshot at_1s_again.png
+speed 0.25
+speed 3
+play
+wait 2
+",
+            walk.display()
+        ),
+    );
+    let (stats, stderr) = view_ok(
+        &["--script", &script, "--exit-after-frames", "40"],
+        dir.path(),
+    );
+    let errors = stats["script_errors"].as_array().unwrap();
+    assert_eq!(errors.len(), 1, "only `speed 3` is refused: {stats}");
+    assert!(
+        stderr.contains("`speed` expects a speed from 0.25 to 2"),
+        "{stderr}"
+    );
+    let at = read_png(&dir.path().join("at_1s.png"));
+    let later = read_png(&dir.path().join("later.png"));
+    let again = read_png(&dir.path().join("at_1s_again.png"));
+    assert!(
+        difference(&at, &later) > 0.001,
+        "a tenth of a second of walking shows"
+    );
+    assert_eq!(
+        difference(&at, &again),
+        0.0,
+        "stepping back returns to the frame"
+    );
+}

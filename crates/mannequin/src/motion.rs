@@ -70,6 +70,9 @@ pub struct Motion {
     /// middle of the ground the motion covers (one that stays in place, such as a swing, whose
     /// sway must stay visible).
     fixed_centre: Option<Vec3>,
+    /// The motion file and joint map it came from, to retarget a capture again when the body
+    /// changes.
+    file: Option<(PathBuf, Option<PathBuf>)>,
 }
 
 impl Motion {
@@ -101,7 +104,37 @@ impl Motion {
             clip,
             ground,
             fixed_centre,
+            file: args.motion.clone().map(|path| (path, args.map.clone())),
         })
+    }
+
+    /// Plays `clip` from now on, grounded as it says.
+    pub fn set_clip(&mut self, clip: Clip) {
+        self.ground = clip.ground;
+        self.fixed_centre = fixed_view_centre(&clip, self.body.standing_height());
+        self.clip = clip;
+        self.file = None;
+    }
+
+    /// Any motion file, told by content; a capture is retargeted onto the current body.
+    pub fn load_file(&mut self, path: &Path) -> anyhow::Result<()> {
+        self.set_clip(load_motion(path, None, &self.body)?);
+        self.file = Some((path.to_path_buf(), None));
+        Ok(())
+    }
+
+    /// Another person (or new sizes): a capture from a file is retargeted onto the new body, so
+    /// its travel and floor contact fit it.
+    pub fn set_profile(&mut self, profile: Profile) -> anyhow::Result<()> {
+        let body = Body::new(profile.size.clone());
+        if let Some((path, map)) = &self.file {
+            let clip = load_motion(path, map.as_deref(), &body)?;
+            self.fixed_centre = fixed_view_centre(&clip, body.standing_height());
+            self.clip = clip;
+        }
+        self.body = body;
+        self.profile = profile;
+        Ok(())
     }
 
     /// The rate to play at: the capture's own, or `asked` for keyframes.

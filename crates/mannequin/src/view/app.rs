@@ -9,7 +9,7 @@ use std::time::Instant;
 
 use animation::{Clip, SeedWalk};
 use anyhow::Context as _;
-use body::{Body, BodySize, Measure, PosedBody, Profile};
+use body::{BodySize, Measure, PosedBody, Profile};
 use render::present::{letter, RefreshReport};
 use render::swapchain::PresentMode;
 use render::{DepthRange, Scene, Screen, StereoCamera};
@@ -24,7 +24,7 @@ use winit::window::{Fullscreen, Window, WindowId};
 use super::command::{Command, StereoMode, Switch};
 use super::controls::Controls;
 use super::gpu::{FrameRequest, UiFrame, WindowGpu};
-use super::menu::{shortcut, Menus, Person, Shortcut};
+use super::menu::{shortcut, Menus, Person, Shortcut, Timeline};
 use super::publish::Publisher;
 use super::script::Script;
 use super::stats::{CpuTimes, FramePhases, RunFacts, ScriptError, Stats};
@@ -76,6 +76,8 @@ struct App {
     view_centre: glam::Vec3,
     scene: Scene,
     pairs_shown: u64,
+    /// When the last stereo pair was posed: a capture plays by the clock.
+    last_pair: Instant,
     publisher: Publisher,
     refresh_log: Option<JoinHandle<anyhow::Result<()>>>,
     emitter: Option<emitter::Driver>,
@@ -139,6 +141,7 @@ impl App {
             view_centre: glam::Vec3::ZERO,
             scene: Scene::default(),
             pairs_shown: 0,
+            last_pair: Instant::now(),
             publisher,
             refresh_log,
             emitter,
@@ -300,17 +303,31 @@ impl App {
             || windowed.gpu.next_eye() == render::Eye::Left
             || !windowed.gpu.has_pair(mode);
         if new_pair {
+            let now = Instant::now();
             if self.pairs_shown > 0 {
-                let cycle = self.motion.clip.frame_count(self.controls.frames, 1);
-                self.controls.advance(cycle);
+                match self.motion.clip.frame_rate {
+                    Some(rate) => {
+                        let elapsed = now.duration_since(self.last_pair).as_secs_f64();
+                        let duration = f64::from(self.motion.clip.duration());
+                        self.controls.advance_time(elapsed, duration, rate);
+                    }
+                    None => self.controls.advance(self.cycle_frames()),
+                }
             }
+            self.last_pair = now;
             self.pairs_shown += 1;
+            let rate = self.motion.frames_per_second(self.controls.frames);
             self.motion
-                .pose_into(self.controls.frame, self.controls.frames, &mut self.posed);
+                .pose_into(self.controls.frame, rate, &mut self.posed);
             self.view_centre = self.motion.view_centre(&self.posed);
             self.scene = body_scene(&self.motion.body, &self.posed, self.view_centre);
         }
         let camera = self.camera(mode, extent);
+        let rate = f64::from(self.motion.frames_per_second(self.controls.frames));
+        let timeline = Timeline {
+            position_s: self.controls.frame as f64 / rate,
+            duration_s: self.cycle_frames().saturating_sub(1) as f64 / rate,
+        };
         let scene_done = Instant::now();
         let Some(windowed) = self.windowed.as_mut() else {
             return Ok(());
@@ -322,6 +339,7 @@ impl App {
                 &mut self.menus,
                 &self.controls,
                 &self.motion.profile,
+                timeline,
                 &mut self.pending,
             );
             self.ui = Some(ui);
@@ -445,12 +463,12 @@ impl App {
                 let mut profile = self.motion.profile.clone();
                 profile.size.set(measure, value)?;
                 profile.check_plausible().map_err(anyhow::Error::msg)?;
-                self.set_profile(profile);
+                self.set_profile(profile)?;
             }
             Command::SizeRestore => {
                 let mut profile = self.motion.profile.clone();
                 profile.size = BodySize::default();
-                self.set_profile(profile);
+                self.set_profile(profile)?;
             }
             Command::BodyName(name) => {
                 let mut profile = self.motion.profile.clone();
@@ -458,7 +476,7 @@ impl App {
                 profile.check_plausible().map_err(anyhow::Error::msg)?;
                 self.motion.profile = profile;
             }
-            Command::BodyLoad(path) => self.set_profile(Profile::load(&path)?),
+            Command::BodyLoad(path) => self.set_profile(Profile::load(&path)?)?,
             Command::BodySave(path) => {
                 self.motion.profile.save(&path)?;
                 tracing::info!("body profile saved to {}", path.display());
@@ -470,6 +488,18 @@ impl App {
             Command::ClipLoad(path) => {
                 let clip = Clip::load(&path)?;
                 self.set_clip(clip, &path);
+            }
+            Command::MotionLoad(path) => {
+                self.motion.load_file(&path)?;
+                self.rewind();
+            }
+            Command::StepFrames(frames) => {
+                let rate = self.motion.clip.frame_rate;
+                self.controls.step(frames, self.cycle_frames(), rate);
+            }
+            Command::Seek(seconds) => {
+                let rate = self.motion.clip.frame_rate;
+                self.controls.seek(seconds, self.cycle_frames(), rate);
             }
             Command::Wait(_) => {}
             Command::Screenshot(path) => self.screenshot_request = Some(path),
@@ -500,18 +530,29 @@ impl App {
         Ok(())
     }
 
-    fn set_profile(&mut self, profile: Profile) {
-        self.motion.body = Body::new(profile.size.clone());
-        self.motion.profile = profile;
+    fn set_profile(&mut self, profile: Profile) -> anyhow::Result<()> {
+        self.motion.set_profile(profile)?;
         self.pairs_shown = self.pairs_shown.min(1);
+        Ok(())
     }
 
     fn set_clip(&mut self, clip: Clip, path: &Path) {
         if let Some(gap) = clip.closure_gap() {
             tracing::warn!("{}: {gap}", path.display());
         }
-        self.motion.clip = clip;
+        self.motion.set_clip(clip);
+        self.rewind();
+    }
+
+    fn rewind(&mut self) {
         self.controls.frame = 0;
+        self.controls.time_s = 0.0;
+    }
+
+    /// The motion's length in frames at the rate it plays (one cycle of a loop).
+    fn cycle_frames(&self) -> u64 {
+        let rate = self.motion.frames_per_second(self.controls.frames);
+        self.motion.clip.frame_count(rate, 1)
     }
 
     fn key(&mut self, key: &winit::keyboard::Key) {
@@ -577,6 +618,7 @@ fn draw_menus(
     menus: &mut Menus,
     controls: &Controls,
     profile: &Profile,
+    timeline: Timeline,
     pending: &mut Vec<Command>,
 ) -> (UiFrame, Option<std::time::Duration>) {
     let input = windowed.egui.take_egui_input(&windowed.window);
@@ -591,7 +633,7 @@ fn draw_menus(
     };
     let context = windowed.egui.egui_ctx().clone();
     let output = context.run_ui(input, |ui| {
-        pending.extend(menus.show(ui, controls, &person, eye_order))
+        pending.extend(menus.show(ui, controls, &person, timeline, eye_order))
     });
     windowed
         .egui

@@ -74,6 +74,8 @@ pub enum Control {
     Magnitude(Step),
     Balance(Step),
     SwapEyes,
+    /// A capture's playback speed (¼× to 2×).
+    Speed(f32),
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -91,6 +93,12 @@ pub enum Command {
     BodySave(PathBuf),
     DataLoad(PathBuf),
     ClipLoad(PathBuf),
+    /// Any motion file (BVH, clip, data.txt), told by content.
+    MotionLoad(PathBuf),
+    /// `step N`: N frames forward (negative: back), then paused.
+    StepFrames(i64),
+    /// `seek SECONDS`: the time slider.
+    Seek(f64),
     /// Let this many frames be presented before the next script line.
     Wait(u32),
     Screenshot(PathBuf),
@@ -119,7 +127,7 @@ pub enum ParseError {
 pub const USAGE: &str = "rotation on|off|toggle|faster|slower, animation on|off|toggle, frames more|fewer, \
 zoom in|out, stereo on|off|toggle, stereo mode frame-sequential|anaglyph|sbs|mono, stereo magnitude +|-, \
 stereo balance +|-, swap-eyes, size <measure> <value>, size restore, name TEXT, body load|save FILE, data load FILE, \
-clip load FILE, wait N, screenshot FILE.png, resize W H, fullscreen on|off|toggle, quit";
+clip load FILE, motion load FILE, play, pause, step N, seek SECONDS, speed X, wait N, screenshot FILE.png, resize W H, fullscreen on|off|toggle, quit";
 
 impl Command {
     /// Parses one command; words are separated by whitespace, file names are the rest of the line.
@@ -179,6 +187,27 @@ impl Command {
             ["body", "save", ..] => rest_path(2, "load FILE or save FILE").map(Command::BodySave),
             ["data", "load", ..] => rest_path(2, "load FILE").map(Command::DataLoad),
             ["clip", "load", ..] => rest_path(2, "load FILE").map(Command::ClipLoad),
+            ["motion", "load", ..] => rest_path(2, "load FILE").map(Command::MotionLoad),
+            ["play"] => Ok(Command::Control(C::Animation(Switch::On))),
+            ["pause"] => Ok(Command::Control(C::Animation(Switch::Off))),
+            ["step", frames] => frames
+                .parse::<i64>()
+                .ok()
+                .filter(|n| n.unsigned_abs() <= 1_000_000)
+                .map(Command::StepFrames)
+                .ok_or_else(|| bad("a whole number of frames (negative: back)")),
+            ["seek", seconds] => seconds
+                .parse::<f64>()
+                .ok()
+                .filter(|s| s.is_finite() && *s >= 0.0)
+                .map(Command::Seek)
+                .ok_or_else(|| bad("a time in seconds, 0 or more")),
+            ["speed", speed] => speed
+                .parse::<f32>()
+                .ok()
+                .filter(|s| (0.25..=2.0).contains(s))
+                .map(|s| Command::Control(C::Speed(s)))
+                .ok_or_else(|| bad("a speed from 0.25 to 2")),
             ["wait", frames] => frames
                 .parse::<u32>()
                 .ok()
@@ -207,6 +236,10 @@ impl Command {
                     "body",
                     "data",
                     "clip",
+                    "motion",
+                    "step",
+                    "seek",
+                    "speed",
                     "wait",
                     "resize",
                     "fullscreen",
@@ -275,6 +308,14 @@ mod tests {
                 Command::BodyLoad("my body.toml".into()),
             ),
             ("data load data.txt", Command::DataLoad("data.txt".into())),
+            (
+                "motion load 07_01.bvh",
+                Command::MotionLoad("07_01.bvh".into()),
+            ),
+            ("step -1", Command::StepFrames(-1)),
+            ("seek 1.5", Command::Seek(1.5)),
+            ("speed 0.25", Command::Control(C::Speed(0.25))),
+            ("pause", Command::Control(C::Animation(Switch::Off))),
             ("swap-eyes", Command::Control(C::SwapEyes)),
             ("name Ann  Lee", Command::BodyName("Ann Lee".into())),
             ("wait 30", Command::Wait(30)),

@@ -6,7 +6,7 @@ use body::{BodySize, Measure};
 use winit::keyboard::{Key, ModifiersState, NamedKey};
 
 use super::command::{Command, Control, Step, StereoMode, Switch};
-use super::controls::Controls;
+use super::controls::{Controls, MAX_SPEED, MIN_SPEED};
 
 /// What the menus show about the person.
 pub struct Person<'a> {
@@ -35,6 +35,7 @@ enum FileAction {
     SaveBody,
     LoadData,
     LoadClip,
+    OpenMotion,
     Screenshot,
 }
 
@@ -45,6 +46,7 @@ impl FileAction {
             FileAction::SaveBody => "Save body profile",
             FileAction::LoadData => "Load data.txt",
             FileAction::LoadClip => "Load clip",
+            FileAction::OpenMotion => "Open motion (BVH, clip, data.txt)",
             FileAction::Screenshot => "Screenshot",
         }
     }
@@ -56,6 +58,7 @@ impl FileAction {
             FileAction::SaveBody => Command::BodySave(path),
             FileAction::LoadData => Command::DataLoad(path),
             FileAction::LoadClip => Command::ClipLoad(path),
+            FileAction::OpenMotion => Command::MotionLoad(path),
             FileAction::Screenshot => Command::Screenshot(path),
         }
     }
@@ -87,6 +90,7 @@ impl Menus {
         ui: &mut egui::Ui,
         controls: &Controls,
         person: &Person<'_>,
+        timeline: Timeline,
         eye_order: &str,
     ) -> Vec<Command> {
         let mut commands = Vec::new();
@@ -94,6 +98,7 @@ impl Menus {
             egui::MenuBar::new().ui(ui, |ui| {
                 self.file_menu(ui, controls, &mut commands);
                 stereo_menu(ui, controls, &mut commands);
+                play_menu(ui, controls, timeline, &mut commands);
                 ui.menu_button("Human", |ui| {
                     if item(ui, "Change Size...", "H") {
                         self.open_size_dialog(person);
@@ -186,6 +191,7 @@ impl Menus {
             );
             ui.separator();
             for action in [
+                FileAction::OpenMotion,
                 FileAction::LoadBody,
                 FileAction::SaveBody,
                 FileAction::LoadData,
@@ -375,6 +381,58 @@ fn stereo_menu(ui: &mut egui::Ui, controls: &Controls, commands: &mut Vec<Comman
 }
 
 /// A menu item with its shortcut; closes the menu when clicked.
+/// Where playback stands, for the time slider.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Timeline {
+    pub position_s: f64,
+    pub duration_s: f64,
+}
+
+/// Play/pause, stepping frame by frame, the speed and the time slider (the seed's SkillTec:
+/// "replay the scene one frame at a time").
+fn play_menu(
+    ui: &mut egui::Ui,
+    controls: &Controls,
+    timeline: Timeline,
+    commands: &mut Vec<Command>,
+) {
+    ui.menu_button("Play", |ui| {
+        toggle(
+            ui,
+            "Playing",
+            "Space",
+            controls.animation_on,
+            Command::Control(Control::Animation(Switch::Toggle)),
+            commands,
+        );
+        push_if(
+            item(ui, "Step Back", "B"),
+            Command::StepFrames(-1),
+            commands,
+        );
+        push_if(
+            item(ui, "Step Forward", "N"),
+            Command::StepFrames(1),
+            commands,
+        );
+        ui.separator();
+        let mut speed = controls.speed;
+        let slider = egui::Slider::new(&mut speed, MIN_SPEED..=MAX_SPEED)
+            .text("speed")
+            .suffix("×");
+        if ui.add(slider).changed() {
+            commands.push(Command::Control(Control::Speed(speed)));
+        }
+        let mut position = timeline.position_s;
+        let slider = egui::Slider::new(&mut position, 0.0..=timeline.duration_s.max(0.0))
+            .text("time")
+            .suffix(" s");
+        if ui.add(slider).changed() {
+            commands.push(Command::Seek(position));
+        }
+    });
+}
+
 fn item(ui: &mut egui::Ui, label: &str, shortcut: &str) -> bool {
     let clicked = ui
         .add(egui::Button::new(label).shortcut_text(shortcut))
@@ -423,11 +481,14 @@ pub fn shortcut(key: &Key, modifiers: ModifiersState) -> Option<Shortcut> {
         Key::Named(NamedKey::ArrowRight) => Command::Control(Control::Balance(Step::Up)),
         Key::Named(NamedKey::ArrowLeft) => Command::Control(Control::Balance(Step::Down)),
         Key::Named(NamedKey::Home) => Command::SizeRestore,
+        Key::Named(NamedKey::Space) => Command::Control(Control::Animation(Switch::Toggle)),
         Key::Character(text) => match text.to_lowercase().as_str() {
             "r" => Command::Control(Control::Rotation(Switch::Toggle)),
             "]" => Command::Control(Control::RotationSpeed(Step::Up)),
             "[" => Command::Control(Control::RotationSpeed(Step::Down)),
             "a" => Command::Control(Control::Animation(Switch::Toggle)),
+            "b" => Command::StepFrames(-1),
+            "n" => Command::StepFrames(1),
             "." => Command::Control(Control::Frames(Step::Up)),
             "," => Command::Control(Control::Frames(Step::Down)),
             "z" => Command::Control(Control::Zoom(Step::Up)),
