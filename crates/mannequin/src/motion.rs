@@ -8,8 +8,6 @@ use body::{Body, Ground, Pose, PosedBody, Profile};
 use glam::Vec3;
 use std::path::{Path, PathBuf};
 
-use crate::people::LibraryArgs;
-
 #[derive(clap::Args, Clone, Debug)]
 pub struct MotionArgs {
     /// A motion: a BVH capture (retargeted onto the body), a clip (TOML) or the seed's
@@ -31,13 +29,8 @@ pub struct MotionArgs {
     #[arg(long, value_enum)]
     pub ground: Option<GroundArg>,
     /// A body profile (TOML) as written by `mannequin body`.
-    #[arg(long = "body", value_name = "PROFILE", conflicts_with = "person")]
+    #[arg(long = "body", value_name = "PROFILE")]
     pub body: Option<PathBuf>,
-    /// A person from the people library, by name (see `mannequin body list`).
-    #[arg(long, value_name = "NAME")]
-    pub person: Option<String>,
-    #[command(flatten)]
-    pub library: LibraryArgs,
     /// What to do with joint angles beyond the person's limits.
     #[arg(long, value_enum, default_value = "warn")]
     pub limits: LimitArg,
@@ -77,16 +70,18 @@ pub struct Motion {
     /// middle of the ground the motion covers (one that stays in place, such as a swing, whose
     /// sway must stay visible).
     fixed_centre: Option<Vec3>,
+    /// The motion file and joint map it came from, to retarget a capture again when the body
+    /// changes.
+    file: Option<(PathBuf, Option<PathBuf>)>,
 }
 
 impl Motion {
     /// Loads and checks; `frames_per_second` names frames in reports for clips without a rate
     /// of their own.
     pub fn load(args: &MotionArgs, frames_per_second: u32) -> anyhow::Result<Motion> {
-        let profile = match (&args.body, &args.person) {
-            (Some(path), _) => Profile::load(path)?,
-            (None, Some(name)) => args.library.open()?.get(name)?.profile,
-            (None, None) => Profile::default(),
+        let profile = match &args.body {
+            Some(path) => Profile::load(path)?,
+            None => Profile::default(),
         };
         let body = Body::new(profile.size.clone());
         let (clip, source) = load_clip(args, &body)?;
@@ -109,7 +104,37 @@ impl Motion {
             clip,
             ground,
             fixed_centre,
+            file: args.motion.clone().map(|path| (path, args.map.clone())),
         })
+    }
+
+    /// Plays `clip` from now on, grounded as it says.
+    pub fn set_clip(&mut self, clip: Clip) {
+        self.ground = clip.ground;
+        self.fixed_centre = fixed_view_centre(&clip, self.body.standing_height());
+        self.clip = clip;
+        self.file = None;
+    }
+
+    /// Any motion file, told by content; a capture is retargeted onto the current body.
+    pub fn load_file(&mut self, path: &Path) -> anyhow::Result<()> {
+        self.set_clip(load_motion(path, None, &self.body)?);
+        self.file = Some((path.to_path_buf(), None));
+        Ok(())
+    }
+
+    /// Another person (or new sizes): a capture from a file is retargeted onto the new body, so
+    /// its travel and floor contact fit it.
+    pub fn set_profile(&mut self, profile: Profile) -> anyhow::Result<()> {
+        let body = Body::new(profile.size.clone());
+        if let Some((path, map)) = &self.file {
+            let clip = load_motion(path, map.as_deref(), &body)?;
+            self.fixed_centre = fixed_view_centre(&clip, body.standing_height());
+            self.clip = clip;
+        }
+        self.body = body;
+        self.profile = profile;
+        Ok(())
     }
 
     /// The rate to play at: the capture's own, or `asked` for keyframes.
@@ -119,13 +144,9 @@ impl Motion {
 
     /// The pose of a frame, held inside the person's clamped limits.
     pub fn pose(&self, frame: u64, frames_per_second: u32) -> Pose {
-        self.sample(frame, frames_per_second)
+        self.clip
+            .sample_frame(frame, frames_per_second)
             .clamped(&self.profile.limits)
-    }
-
-    /// The pose of a frame as the clip has it, limits aside.
-    pub fn sample(&self, frame: u64, frames_per_second: u32) -> Pose {
-        self.clip.sample_frame(frame, frames_per_second)
     }
 
     /// The floor point the view centres on for a posed frame of this motion.
@@ -138,12 +159,8 @@ impl Motion {
 
     /// The body posed and grounded at a frame.
     pub fn pose_into(&self, frame: u64, frames_per_second: u32, out: &mut PosedBody) {
-        self.place(&self.pose(frame, frames_per_second), out);
-    }
-
-    /// The body in `pose`, grounded as this motion is.
-    pub fn place(&self, pose: &Pose, out: &mut PosedBody) {
-        self.body.pose_into_grounded(pose, self.ground, out);
+        let pose = self.pose(frame, frames_per_second);
+        self.body.pose_into_grounded(&pose, self.ground, out);
     }
 }
 

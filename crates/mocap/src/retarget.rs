@@ -91,7 +91,7 @@ struct Setup {
     world: Mat3,
     /// Our rest frame → the source's, per part.
     rest: [Mat3; body::PART_COUNT],
-    /// Source world length → our length.
+    /// Source world length → our length: the ratio of leg lengths.
     scale: f32,
 }
 
@@ -125,15 +125,24 @@ fn setup(source: &Bvh, map: JointMap, body: &Body) -> Result<Setup, RetargetErro
             "the source skeleton needs a root, a spine or head above it, and two hips".into(),
         ));
     };
-    // The source's left, up and forward become our +x, +y and +z.
-    let source_axes = frame_of(left, head - base);
-    let (x, y, z) = (source_axes.x_axis, source_axes.y_axis, source_axes.z_axis);
-    if y.dot(head - base) <= 0.0 {
+    // The source's up is the axis of its world nearest to root → head at rest (files are
+    // Y-up or Z-up; a spine that leans at rest must not tilt the floor), its left the hip line
+    // across it; they and forward become our +y, +x and +z.
+    let spine = head - base;
+    let up = [Vec3::X, Vec3::Y, Vec3::Z]
+        .into_iter()
+        .max_by(|a, b| a.dot(spine).abs().total_cmp(&b.dot(spine).abs()))
+        .map(|axis| axis * axis.dot(spine).signum())
+        .unwrap_or(Vec3::Y);
+    if !(spine.length() > 0.0 && up.dot(spine) > 0.5 * spine.length()) {
         return Err(RetargetError::Skeleton(
-            "the source's rest pose does not stand upright (head below the root)".into(),
+            "the source's rest pose does not stand upright (root to head is not along an axis)"
+                .into(),
         ));
     }
-    let world = Mat3::from_cols(x, y, z).transpose();
+    let source_axes = frame_of(up, left);
+    let (y, x) = (source_axes.x_axis, source_axes.y_axis);
+    let world = Mat3::from_cols(x, y, x.cross(y)).transpose();
 
     let standing = body.pose(&Pose::default());
     let ours = our_rest_directions(&standing);
@@ -163,7 +172,8 @@ fn setup(source: &Bvh, map: JointMap, body: &Body) -> Result<Setup, RetargetErro
         };
     }
 
-    // Hip height over the lowest point of the rest skeleton, both in their own units.
+    // Leg lengths, both in their own units: thigh + shank along the segments (a rest pose may
+    // splay the legs) + the ankle's height over the lowest point of the foot.
     let up = |p: Vec3| (world * p).y;
     let lowest = rest
         .joints
@@ -172,24 +182,26 @@ fn setup(source: &Bvh, map: JointMap, body: &Body) -> Result<Setup, RetargetErro
         .chain(rest.end_sites.iter().flatten().copied())
         .map(up)
         .fold(f32::INFINITY, f32::min);
-    let hips = match (at(Part::LUpperLeg), at(Part::RUpperLeg)) {
-        (Some(l), Some(r)) => up((l + r) / 2.0),
-        _ => up(base),
+    let source_leg = match (at(Part::LUpperLeg), at(Part::LLowerLeg), at(Part::LFoot)) {
+        (Some(hip), Some(knee), Some(ankle)) => {
+            hip.distance(knee) + knee.distance(ankle) + up(ankle) - lowest
+        }
+        _ => f32::NAN,
     };
-    let source_hip_height = hips - lowest;
-    let our_hip_height = (standing.joint_position(Part::LUpperLeg).y
-        + standing.joint_position(Part::RUpperLeg).y)
-        / 2.0;
-    if !(source_hip_height.is_finite() && source_hip_height > 0.0) {
+    let joint = |part: Part| standing.joint_position(part);
+    let our_leg = joint(Part::LUpperLeg).distance(joint(Part::LLowerLeg))
+        + joint(Part::LLowerLeg).distance(joint(Part::LFoot))
+        + joint(Part::LFoot).y;
+    if !(source_leg.is_finite() && source_leg > 0.0) {
         return Err(RetargetError::Skeleton(
-            "the source's hips are not above its feet in the rest pose".into(),
+            "the source's left leg (hip, knee, ankle above the foot) has no length at rest".into(),
         ));
     }
     Ok(Setup {
         map,
         world,
         rest: corrections,
-        scale: our_hip_height / source_hip_height,
+        scale: our_leg / source_leg,
     })
 }
 
@@ -261,6 +273,38 @@ fn first_frame_is_reference(source: &Bvh) -> bool {
     first > 20.0 * next.max(1e-6) && first > 1e-3
 }
 
+/// The capture's heights put on our floor. Our feet are not the source's (joint heights, sole
+/// thickness), and a lab's floor is seldom exactly level in its own data (CMU's 07_01 rises about
+/// 1° along the walk), so the floor is followed as the motion meets it: the lowest point of each
+/// frame's neighbourhood of `window` frames (its contacts), smoothed over as many, is put on
+/// y = 0, and no frame goes below it. Vertical motion within the window is the capture's own;
+/// a flight longer than the window (a high jump) would be flattened.
+fn follow_floor(keys: &mut [Keyframe], body: &Body, window: usize) {
+    let standing_base = body.pose(&Pose::default()).joint_position(Part::Base).y;
+    let mut posed = PosedBody::default();
+    let lows: Vec<f32> = keys
+        .iter_mut()
+        .map(|key| {
+            key.pose.translation.y -= standing_base;
+            body.pose_into_grounded(&key.pose, Ground::Capture, &mut posed);
+            posed.min_y
+        })
+        .collect();
+    let half = window / 2;
+    let around = |values: &[f32], i: usize| {
+        let (from, to) = (i.saturating_sub(half), (i + half + 1).min(values.len()));
+        values.get(from..to).unwrap_or_default().to_vec()
+    };
+    let contacts: Vec<f32> = (0..lows.len())
+        .map(|i| around(&lows, i).into_iter().fold(f32::INFINITY, f32::min))
+        .collect();
+    for (i, key) in keys.iter_mut().enumerate() {
+        let near = around(&contacts, i);
+        let floor = near.iter().sum::<f32>() / near.len().max(1) as f32;
+        key.pose.translation.y -= floor.min(lows[i]);
+    }
+}
+
 /// Retargets every frame of `source` onto `body`.
 pub fn retarget(
     source: &Bvh,
@@ -308,24 +352,14 @@ pub fn retarget(
             pose,
         });
     }
-    // The capture's heights, offset once so that the lowest point of the motion is on the floor.
-    let standing_base = body.pose(&Pose::default()).joint_position(Part::Base).y;
-    let mut posed = PosedBody::default();
-    let mut lowest = f32::INFINITY;
-    for key in &mut keys {
-        key.pose.translation.y -= standing_base;
-        body.pose_into_grounded(&key.pose, Ground::Capture, &mut posed);
-        lowest = lowest.min(posed.min_y);
-    }
-    for key in &mut keys {
-        key.pose.translation.y -= lowest;
-    }
+    let frames_per_second = (1.0 / frame_time).round().clamp(1.0, 100_000.0) as u32;
+    follow_floor(&mut keys, body, (frames_per_second / 4) as usize);
     Ok(Retargeted {
         clip: Clip {
             name: name.to_string(),
             repeat: Repeat::Once,
             keys,
-            frame_rate: Some((1.0 / frame_time).round().clamp(1.0, 100_000.0) as u32),
+            frame_rate: Some(frames_per_second),
             ground: Ground::Capture,
         },
         skipped_reference_frame,

@@ -15,14 +15,24 @@ mod band;
 mod deviation;
 mod dtw;
 mod error;
+mod events;
+mod features;
 mod frame_map;
 mod kernel;
+mod metrics;
 mod piecewise;
 mod series;
+mod swing_error;
 
 pub use deviation::{deviations, Deviation, Difference};
 pub use dtw::{distance, DtwOptions, WarpingPath};
 pub use error::{AlignError, Side};
+pub use events::{lead_side, Events, Lead, EVENT_NAMES};
+pub use features::{ArmPoints, Features, FrameFeatures};
 pub use frame_map::FrameMap;
+pub use metrics::{
+    kinematic_sequence, metrics, segment_speeds, Metric, SequencePeak, Tempo, SEQUENCE,
+};
 pub use piecewise::{align, align_ignoring_offsets, Alignment, Anchor};
 pub use series::Series;
+pub use swing_error::SwingError;

@@ -55,7 +55,6 @@ impl Printer {
                         timing.swap_eyes
                     );
                 }
-                Frame::Hold => println!("hold shutters=open"),
                 Frame::Refresh(refresh) => {
                     let name = |right: bool| if right { "right" } else { "left" };
                     println!(

@@ -7,11 +7,10 @@ use std::sync::Arc;
 use std::thread::JoinHandle;
 use std::time::Instant;
 
-use animation::check_limits;
 use animation::{Clip, SeedWalk};
 use anyhow::Context as _;
-use body::{Axis, Body, BodySize, Joint, JointLimits, Measure, Part, PosedBody, Profile};
-use render::present::letter;
+use body::{BodySize, Measure, PosedBody, Profile};
+use render::present::{letter, RefreshReport};
 use render::swapchain::PresentMode;
 use render::{DepthRange, Scene, Screen, StereoCamera};
 use winit::application::ApplicationHandler;
@@ -25,15 +24,14 @@ use winit::window::{Fullscreen, Window, WindowId};
 use super::command::{Command, StereoMode, Switch};
 use super::controls::Controls;
 use super::gpu::{FrameRequest, UiFrame, WindowGpu};
-use super::menu::{shortcut, Menus, Person, Shortcut};
-use super::publish::{Publisher, Refresh};
+use super::menu::{shortcut, Menus, Person, Shortcut, Timeline};
+use super::publish::Publisher;
 use super::script::Script;
 use super::stats::{CpuTimes, FramePhases, RunFacts, ScriptError, Stats};
 use super::ViewArgs;
 use crate::motion::Motion;
 use crate::output::{write_file, Existing};
-use crate::people::{same_name, Library, Saved};
-use crate::scene::{default_camera, range_arc, tinted_body_scene};
+use crate::scene::{body_scene, default_camera};
 
 /// Below this, frame-sequential stereo flickers (60 Hz per eye is the floor).
 const MIN_STEREO_REFRESH_HZ: f64 = 100.0;
@@ -68,11 +66,6 @@ struct App {
     pending: Vec<Command>,
     screenshot_request: Option<PathBuf>,
     menus: Menus,
-    library: Library,
-    /// Keys of the clip outside the person's limits (the menu bar shows the count).
-    violations: usize,
-    /// The range `limit show` asked to draw.
-    shown_range: Option<(Joint, Axis)>,
     /// The menus as last drawn, reused until input, a command or egui asks for a new layout.
     ui: Option<UiFrame>,
     ui_dirty: bool,
@@ -83,6 +76,8 @@ struct App {
     view_centre: glam::Vec3,
     scene: Scene,
     pairs_shown: u64,
+    /// When the last stereo pair was posed: a capture plays by the clock.
+    last_pair: Instant,
     publisher: Publisher,
     refresh_log: Option<JoinHandle<anyhow::Result<()>>>,
     emitter: Option<emitter::Driver>,
@@ -111,8 +106,6 @@ impl App {
             }
             None => (None, String::new()),
         };
-        let library = args.motion.library.open()?;
-        let violations = check_limits(&motion.clip, &motion.profile.limits).len();
         let mut publisher = Publisher::default();
         let emitter = match emitter_config {
             Some(config) => {
@@ -139,10 +132,7 @@ impl App {
             screenshots: Vec::new(),
             pending: Vec::new(),
             screenshot_request: None,
-            menus: Menus::new(library.clone()),
-            library,
-            violations,
-            shown_range: None,
+            menus: Menus::default(),
             ui: None,
             ui_dirty: true,
             ui_repaint_at: None,
@@ -151,6 +141,7 @@ impl App {
             view_centre: glam::Vec3::ZERO,
             scene: Scene::default(),
             pairs_shown: 0,
+            last_pair: Instant::now(),
             publisher,
             refresh_log,
             emitter,
@@ -178,7 +169,6 @@ impl App {
                     stereo_mode: self.controls.effective_mode().name(),
                     swap_eyes: self.controls.swap_eyes,
                     profile: &self.motion.profile,
-                    limit_violations: self.violations,
                     extent: (extent.width, extent.height),
                     swapchain_recreations: w.gpu.recreations,
                     validation_enabled: w.gpu.validation_enabled(),
@@ -313,14 +303,31 @@ impl App {
             || windowed.gpu.next_eye() == render::Eye::Left
             || !windowed.gpu.has_pair(mode);
         if new_pair {
+            let now = Instant::now();
             if self.pairs_shown > 0 {
-                let cycle = self.motion.clip.frame_count(self.controls.frames, 1);
-                self.controls.advance(cycle);
+                match self.motion.clip.frame_rate {
+                    Some(rate) => {
+                        let elapsed = now.duration_since(self.last_pair).as_secs_f64();
+                        let duration = f64::from(self.motion.clip.duration());
+                        self.controls.advance_time(elapsed, duration, rate);
+                    }
+                    None => self.controls.advance(self.cycle_frames()),
+                }
             }
+            self.last_pair = now;
             self.pairs_shown += 1;
-            self.scene = self.pose_scene();
+            let rate = self.motion.frames_per_second(self.controls.frames);
+            self.motion
+                .pose_into(self.controls.frame, rate, &mut self.posed);
+            self.view_centre = self.motion.view_centre(&self.posed);
+            self.scene = body_scene(&self.motion.body, &self.posed, self.view_centre);
         }
         let camera = self.camera(mode, extent);
+        let rate = f64::from(self.motion.frames_per_second(self.controls.frames));
+        let timeline = Timeline {
+            position_s: self.controls.frame as f64 / rate,
+            duration_s: self.cycle_frames().saturating_sub(1) as f64 / rate,
+        };
         let scene_done = Instant::now();
         let Some(windowed) = self.windowed.as_mut() else {
             return Ok(());
@@ -331,10 +338,8 @@ impl App {
                 windowed,
                 &mut self.menus,
                 &self.controls,
-                &Person {
-                    profile: &self.motion.profile,
-                    violations: self.violations,
-                },
+                &self.motion.profile,
+                timeline,
                 &mut self.pending,
             );
             self.ui = Some(ui);
@@ -352,10 +357,6 @@ impl App {
             screenshot: self.screenshot_request.take(),
         })?;
         let presented = windowed.gpu.eye_stats().presents;
-        if let Some((image, _)) = outcome.presented {
-            self.publisher
-                .presented(image, mode == StereoMode::FrameSequential);
-        }
         for report in &outcome.reports {
             self.publisher.publish(report);
         }
@@ -382,33 +383,6 @@ impl App {
             }
         }
         Ok(())
-    }
-
-    /// The body at the current frame, its parts outside their limits tinted, and the range
-    /// the joint limits dialog (or the script) is looking at.
-    fn pose_scene(&mut self) -> Scene {
-        let limits = &self.motion.profile.limits;
-        let sampled = self
-            .motion
-            .sample(self.controls.frame, self.controls.frames);
-        let pose = sampled.clamped(limits);
-        self.motion.place(&pose, &mut self.posed);
-        self.view_centre = self.motion.view_centre(&self.posed);
-        let tinted: Vec<Part> = limits.violated_by(&sampled).map(Joint::child).collect();
-        let mut scene =
-            tinted_body_scene(&self.motion.body, &self.posed, self.view_centre, &tinted);
-        if let Some((joint, axis)) = self.menus.focused_range().or(self.shown_range) {
-            let range = limits.get(joint).range(axis);
-            scene.primitives.extend(range_arc(
-                &self.motion.body,
-                &pose,
-                &self.posed,
-                joint,
-                axis,
-                range,
-            ));
-        }
-        scene
     }
 
     fn camera(&self, mode: StereoMode, extent: render::ash::vk::Extent2D) -> StereoCamera {
@@ -489,12 +463,12 @@ impl App {
                 let mut profile = self.motion.profile.clone();
                 profile.size.set(measure, value)?;
                 profile.check_plausible().map_err(anyhow::Error::msg)?;
-                self.set_profile(profile);
+                self.set_profile(profile)?;
             }
             Command::SizeRestore => {
                 let mut profile = self.motion.profile.clone();
                 profile.size = BodySize::default();
-                self.set_profile(profile);
+                self.set_profile(profile)?;
             }
             Command::BodyName(name) => {
                 let mut profile = self.motion.profile.clone();
@@ -502,68 +476,11 @@ impl App {
                 profile.check_plausible().map_err(anyhow::Error::msg)?;
                 self.motion.profile = profile;
             }
-            Command::BodyLoad(path) => self.set_profile(Profile::load(&path)?),
+            Command::BodyLoad(path) => self.set_profile(Profile::load(&path)?)?,
             Command::BodySave(path) => {
                 self.motion.profile.save(&path)?;
                 tracing::info!("body profile saved to {}", path.display());
             }
-            Command::PersonLoad(name) => {
-                let person = self.library.get(&name)?;
-                tracing::info!(
-                    "\"{}\" loaded from {}",
-                    person.profile.name,
-                    person.file.display()
-                );
-                self.set_profile(person.profile);
-                self.menus.person_changed(&Person {
-                    profile: &self.motion.profile,
-                    violations: self.violations,
-                });
-            }
-            Command::PersonSave(replace) => {
-                let saved = self.library.save(&self.motion.profile, replace)?;
-                let done = match saved {
-                    Saved::Created(_) => "kept in the library",
-                    Saved::Replaced(_) => "replaced in the library",
-                    Saved::Unchanged(_) => "already in the library",
-                };
-                tracing::info!(
-                    "\"{}\" {done}: {}",
-                    self.motion.profile.name,
-                    saved.file().display()
-                );
-                self.menus.library_changed();
-            }
-            Command::PersonRename { old, new } => {
-                let person = self.library.rename(&old, &new)?;
-                tracing::info!("\"{old}\" renamed \"{}\"", person.profile.name);
-                if same_name(&self.motion.profile.name, &old) {
-                    self.motion.profile.name = person.profile.name;
-                }
-                self.menus.library_changed();
-            }
-            Command::PersonDelete(name) => {
-                let trashed = self.library.delete(&name)?;
-                tracing::info!("\"{name}\" moved to {}", trashed.display());
-                self.menus.library_changed();
-            }
-            Command::Limit {
-                joint,
-                axis,
-                min,
-                max,
-            } => {
-                let mut limits = self.motion.profile.limits.clone();
-                limits.get_mut(joint).axes[axis.index()] = body::Range::new(min, max);
-                self.set_limits(limits);
-            }
-            Command::LimitClamped { joint, clamped } => {
-                let mut limits = self.motion.profile.limits.clone();
-                limits.get_mut(joint).clamped = clamped;
-                self.set_limits(limits);
-            }
-            Command::LimitsRestore => self.set_limits(JointLimits::default()),
-            Command::LimitShow(shown) => self.shown_range = shown,
             Command::DataLoad(path) => {
                 let clip = SeedWalk::load(&path)?.to_clip(&file_stem(&path));
                 self.set_clip(clip, &path);
@@ -571,6 +488,18 @@ impl App {
             Command::ClipLoad(path) => {
                 let clip = Clip::load(&path)?;
                 self.set_clip(clip, &path);
+            }
+            Command::MotionLoad(path) => {
+                self.motion.load_file(&path)?;
+                self.rewind();
+            }
+            Command::StepFrames(frames) => {
+                let rate = self.motion.clip.frame_rate;
+                self.controls.step(frames, self.cycle_frames(), rate);
+            }
+            Command::Seek(seconds) => {
+                let rate = self.motion.clip.frame_rate;
+                self.controls.seek(seconds, self.cycle_frames(), rate);
             }
             Command::Wait(_) => {}
             Command::Screenshot(path) => self.screenshot_request = Some(path),
@@ -601,38 +530,37 @@ impl App {
         Ok(())
     }
 
-    fn set_profile(&mut self, profile: Profile) {
-        self.motion.body = Body::new(profile.size.clone());
-        self.motion.profile = profile;
+    fn set_profile(&mut self, profile: Profile) -> anyhow::Result<()> {
+        self.motion.set_profile(profile)?;
         self.pairs_shown = self.pairs_shown.min(1);
-        self.count_violations();
-    }
-
-    fn set_limits(&mut self, limits: JointLimits) {
-        self.motion.profile.limits = limits;
-        self.count_violations();
-    }
-
-    /// The menu bar's count: keys of the clip where a joint leaves the person's range.
-    fn count_violations(&mut self) {
-        self.violations = check_limits(&self.motion.clip, &self.motion.profile.limits).len();
+        Ok(())
     }
 
     fn set_clip(&mut self, clip: Clip, path: &Path) {
         if let Some(gap) = clip.closure_gap() {
             tracing::warn!("{}: {gap}", path.display());
         }
-        self.motion.clip = clip;
+        self.motion.set_clip(clip);
+        self.rewind();
+    }
+
+    fn rewind(&mut self) {
         self.controls.frame = 0;
-        self.count_violations();
+        self.controls.time_s = 0.0;
+    }
+
+    /// The motion's length in frames at the rate it plays (one cycle of a loop).
+    fn cycle_frames(&self) -> u64 {
+        let rate = self.motion.frames_per_second(self.controls.frames);
+        self.motion.clip.frame_count(rate, 1)
     }
 
     fn key(&mut self, key: &winit::keyboard::Key) {
         match shortcut(key, self.modifiers) {
             Some(Shortcut::Command(command)) => self.pending.push(command),
             Some(Shortcut::SizeDialog) => self.menus.open_size_dialog(&Person {
-                profile: &self.motion.profile,
-                violations: self.violations,
+                name: &self.motion.profile.name,
+                size: &self.motion.profile.size,
             }),
             None => {}
         }
@@ -689,10 +617,15 @@ fn draw_menus(
     windowed: &mut Windowed,
     menus: &mut Menus,
     controls: &Controls,
-    person: &Person<'_>,
+    profile: &Profile,
+    timeline: Timeline,
     pending: &mut Vec<Command>,
 ) -> (UiFrame, Option<std::time::Duration>) {
     let input = windowed.egui.take_egui_input(&windowed.window);
+    let person = Person {
+        name: &profile.name,
+        size: &profile.size,
+    };
     let eye_order = if windowed.gpu.eye_stats().timing_source.is_observed() {
         "observed"
     } else {
@@ -700,7 +633,7 @@ fn draw_menus(
     };
     let context = windowed.egui.egui_ctx().clone();
     let output = context.run_ui(input, |ui| {
-        pending.extend(menus.show(ui, controls, person, eye_order))
+        pending.extend(menus.show(ui, controls, &person, timeline, eye_order))
     });
     windowed
         .egui
@@ -769,23 +702,18 @@ fn choose_monitor(
 /// renamed into place when the viewer closes.
 fn spawn_refresh_log(
     path: PathBuf,
-    reports: std::sync::mpsc::Receiver<Refresh>,
+    reports: std::sync::mpsc::Receiver<RefreshReport>,
 ) -> JoinHandle<anyhow::Result<()>> {
     std::thread::spawn(move || {
         let origin = Instant::now();
         let mut text = Vec::new();
-        for Refresh {
-            report,
-            frame_sequential,
-        } in reports
-        {
+        for report in reports {
             let line = serde_json::json!({
                 "refresh": report.refresh,
                 "eye": letter(report.eye).to_string(),
                 "seconds": report.at.saturating_duration_since(origin).as_secs_f64(),
                 "repeated": report.repeated,
                 "observed": report.observed,
-                "frame_sequential": frame_sequential,
             });
             writeln!(text, "{line}")?;
         }

@@ -15,6 +15,10 @@ const ROTATION_FACTOR: f32 = 1.5;
 const MIN_ROTATION: f32 = 0.1;
 const MAX_ROTATION: f32 = 20.0;
 
+/// A capture's playback speed, as the seed's SkillTec replay: a quarter to twice real time.
+pub const MIN_SPEED: f32 = 0.25;
+pub const MAX_SPEED: f32 = 2.0;
+
 const ZOOM_FACTOR: f32 = 1.25;
 const MIN_ZOOM: f32 = 0.25;
 const MAX_ZOOM: f32 = 4.0;
@@ -38,8 +42,14 @@ pub struct Controls {
     pub animation_on: bool,
     /// Frames per key interval (even).
     pub frames: u32,
-    /// The animation frame within the clip's cycle, at `frames` per key interval.
+    /// The animation frame within the clip's cycle: at `frames` per key interval for
+    /// keyframes, at the capture's own rate for a capture.
     pub frame: u64,
+    /// Seconds into a capture, which plays in real time whatever the refresh rate (keyframes
+    /// step one frame per stereo pair, as the seed's walk did).
+    pub time_s: f64,
+    /// A capture's playback speed, [`MIN_SPEED`] to [`MAX_SPEED`].
+    pub speed: f32,
     /// > 1 brings the camera closer.
     pub zoom: f32,
     pub stereo_on: bool,
@@ -62,6 +72,8 @@ impl Controls {
             animation_on: true,
             frames: DEFAULT_FRAMES,
             frame: 0,
+            time_s: 0.0,
+            speed: 1.0,
             zoom: 1.0,
             stereo_on: stereo_mode != StereoMode::Mono,
             stereo_mode,
@@ -131,7 +143,40 @@ impl Controls {
                 self.balance = (steps * BALANCE_STEP).clamp(0.0, MAX_BALANCE);
             }
             Control::SwapEyes => self.swap_eyes = !self.swap_eyes,
+            Control::Speed(speed) => self.speed = speed.clamp(MIN_SPEED, MAX_SPEED),
         }
+    }
+
+    /// Advances a capture by `elapsed_s` of wall-clock time (times the speed, while playing),
+    /// looping over its `duration_s`, and the turntable by one step.
+    pub fn advance_time(&mut self, elapsed_s: f64, duration_s: f64, rate: u32) {
+        if self.animation_on {
+            let played = self.time_s + elapsed_s * f64::from(self.speed);
+            self.time_s = if duration_s > 0.0 {
+                played.rem_euclid(duration_s)
+            } else {
+                0.0
+            };
+            self.frame = (self.time_s * f64::from(rate)).floor() as u64;
+        }
+        self.turn();
+    }
+
+    /// Moves `frames` frames forward (backward when negative) within a cycle of `cycle`
+    /// frames, and pauses there: the seed's "replay the scene one frame at a time".
+    pub fn step(&mut self, frames: i64, cycle: u64, rate: Option<u32>) {
+        let cycle = cycle.max(1) as i64;
+        self.animation_on = false;
+        self.frame = (self.frame as i64 + frames).rem_euclid(cycle) as u64;
+        self.time_s = frame_time(self.frame, rate);
+    }
+
+    /// Jumps to `seconds` into the motion (clamped to it): the time slider.
+    pub fn seek(&mut self, seconds: f64, cycle: u64, rate: Option<u32>) {
+        let per_second = f64::from(rate.unwrap_or(self.frames));
+        let last = cycle.max(1) - 1;
+        self.frame = ((seconds.max(0.0) * per_second).round() as u64).min(last);
+        self.time_s = frame_time(self.frame, rate);
     }
 
     /// Advances the walk and the turntable by one animation step (one stereo pair shown);
@@ -140,6 +185,10 @@ impl Controls {
         if self.animation_on {
             self.frame = (self.frame + 1) % cycle_frames.max(1);
         }
+        self.turn();
+    }
+
+    fn turn(&mut self) {
         if self.rotation_on {
             self.rotation_degrees = (self.rotation_degrees + self.rotation_speed) % 360.0;
         }
@@ -172,6 +221,11 @@ impl Controls {
             ..adjusted.zoomed(self.zoom, depth, aspect, screen)
         }
     }
+}
+
+/// Where a frame starts in a capture's time (keyframes keep no time).
+fn frame_time(frame: u64, rate: Option<u32>) -> f64 {
+    rate.map_or(0.0, |rate| frame as f64 / f64::from(rate))
 }
 
 fn set(flag: &mut bool, switch: Switch) {
@@ -330,5 +384,40 @@ mod tests {
         c.apply(Control::Stereo(Switch::Off));
         let mono = c.camera(&base, body_depth(), ASPECT, &screen);
         assert_eq!(mono.separation(), 0.0);
+    }
+
+    #[test]
+    fn a_capture_plays_in_real_time_at_any_speed_and_loops() {
+        let mut c = controls();
+        c.advance_time(0.5, 2.0, 120);
+        assert_eq!(c.frame, 60);
+        c.apply(Control::Speed(0.25));
+        c.advance_time(1.0, 2.0, 120);
+        assert_eq!(c.frame, 90);
+        c.apply(Control::Speed(9.0));
+        assert_eq!(c.speed, MAX_SPEED);
+        c.advance_time(1.0, 2.0, 120);
+        assert!((c.time_s - 0.75).abs() < 1e-9, "loops: {}", c.time_s);
+        c.apply(Control::Animation(Switch::Off));
+        c.advance_time(1.0, 2.0, 120);
+        assert!((c.time_s - 0.75).abs() < 1e-9, "paused");
+    }
+
+    #[test]
+    fn stepping_pauses_and_wraps_and_seeking_clamps() {
+        let mut c = controls();
+        c.step(-1, 240, Some(120));
+        assert!(!c.animation_on);
+        assert_eq!(c.frame, 239);
+        assert!((c.time_s - 239.0 / 120.0).abs() < 1e-9);
+        c.step(2, 240, Some(120));
+        assert_eq!(c.frame, 1);
+        c.seek(1.5, 240, Some(120));
+        assert_eq!(c.frame, 180);
+        c.seek(100.0, 240, Some(120));
+        assert_eq!(c.frame, 239);
+        // Keyframes seek at `frames` per key interval.
+        c.seek(2.0, 160, None);
+        assert_eq!(c.frame, 40);
     }
 }

@@ -2,31 +2,22 @@
 //! dialog (Figure 34) and the file prompts, drawn with egui. Every item produces a
 //! [`Command`]; the keyboard shortcuts shown here are handled in [`shortcut`].
 
-use body::{Axis, Joint, JointLimits, Measure, Profile, Range};
+use body::{BodySize, Measure};
 use winit::keyboard::{Key, ModifiersState, NamedKey};
 
 use super::command::{Command, Control, Step, StereoMode, Switch};
-use super::controls::Controls;
-use crate::people::{same_name, Library, Replace};
+use super::controls::{Controls, MAX_SPEED, MIN_SPEED};
 
 /// What the menus show about the person.
 pub struct Person<'a> {
-    pub profile: &'a Profile,
-    /// Keys of the current clip at which a joint lies outside this person's limits.
-    pub violations: usize,
+    pub name: &'a str,
+    pub size: &'a BodySize,
 }
 
 /// The open dialogs, kept between frames.
+#[derive(Default)]
 pub struct Menus {
-    library: Library,
-    /// The names in the library, read when a dialog opens and after each change to it.
-    people: Vec<String>,
     size_dialog: Option<SizeDialog>,
-    people_window: Option<PeopleWindow>,
-    limits_window: Option<LimitsWindow>,
-    /// The joint and axis whose field in the joint limits window has the keyboard (or is being
-    /// dragged): the figure shows that range.
-    focused: Option<(Joint, Axis)>,
     prompt: Option<FilePrompt>,
     /// The last error to show (a bad file, a bad size), until dismissed.
     pub message: Option<String>,
@@ -34,24 +25,8 @@ pub struct Menus {
 
 struct SizeDialog {
     name: String,
-    /// The person's name when the dialog opened: OK under it keeps that person's own file.
-    original: String,
     fields: Vec<(Measure, String)>,
     error: Option<String>,
-    /// OK was pressed on the name of another person in the library: replace them?
-    confirm_replace: bool,
-}
-
-/// Human › Joint limits…: every joint's range per axis and its hard/soft choice, edited live.
-struct LimitsWindow {
-    /// The values being edited; the person's whenever no field has the keyboard.
-    limits: JointLimits,
-}
-
-/// Human › People…: the library's people, one chosen to load, rename or delete.
-struct PeopleWindow {
-    chosen: Option<String>,
-    new_name: String,
 }
 
 #[derive(Clone, Copy, PartialEq, Eq)]
@@ -60,6 +35,7 @@ enum FileAction {
     SaveBody,
     LoadData,
     LoadClip,
+    OpenMotion,
     Screenshot,
 }
 
@@ -70,6 +46,7 @@ impl FileAction {
             FileAction::SaveBody => "Save body profile",
             FileAction::LoadData => "Load data.txt",
             FileAction::LoadClip => "Load clip",
+            FileAction::OpenMotion => "Open motion (BVH, clip, data.txt)",
             FileAction::Screenshot => "Screenshot",
         }
     }
@@ -81,6 +58,7 @@ impl FileAction {
             FileAction::SaveBody => Command::BodySave(path),
             FileAction::LoadData => Command::DataLoad(path),
             FileAction::LoadClip => Command::ClipLoad(path),
+            FileAction::OpenMotion => Command::MotionLoad(path),
             FileAction::Screenshot => Command::Screenshot(path),
         }
     }
@@ -92,58 +70,16 @@ struct FilePrompt {
 }
 
 impl Menus {
-    pub fn new(library: Library) -> Menus {
-        Menus {
-            library,
-            people: Vec::new(),
-            size_dialog: None,
-            people_window: None,
-            limits_window: None,
-            focused: None,
-            prompt: None,
-            message: None,
-        }
-    }
-
-    /// The range the joint limits window is looking at.
-    pub fn focused_range(&self) -> Option<(Joint, Axis)> {
-        self.focused
-    }
-
     /// Opens the size dialog filled with the person's current measures.
     pub fn open_size_dialog(&mut self, person: &Person<'_>) {
-        self.people = self.library.names();
-        let profile = person.profile;
         self.size_dialog = Some(SizeDialog {
-            name: profile.name.to_string(),
-            original: profile.name.to_string(),
+            name: person.name.to_string(),
             fields: Measure::DIALOG
                 .iter()
-                .map(|&m| (m, format!("{}", profile.size.get(m))))
+                .map(|&m| (m, format!("{}", person.size.get(m))))
                 .collect(),
             error: None,
-            confirm_replace: false,
         });
-    }
-
-    /// A person was loaded: an open size dialog shows them.
-    pub fn person_changed(&mut self, person: &Person<'_>) {
-        if self.size_dialog.is_some() {
-            self.open_size_dialog(person);
-        }
-        self.library_changed();
-    }
-
-    /// The library was written to: read its names again.
-    pub fn library_changed(&mut self) {
-        self.people = self.library.names();
-        if let Some(window) = &mut self.people_window {
-            if let Some(chosen) = &window.chosen {
-                if !self.people.iter().any(|name| name == chosen) {
-                    window.chosen = None;
-                }
-            }
-        }
     }
 
     /// Draws the menu bar and any open dialog; returns the commands chosen this frame.
@@ -154,6 +90,7 @@ impl Menus {
         ui: &mut egui::Ui,
         controls: &Controls,
         person: &Person<'_>,
+        timeline: Timeline,
         eye_order: &str,
     ) -> Vec<Command> {
         let mut commands = Vec::new();
@@ -161,24 +98,13 @@ impl Menus {
             egui::MenuBar::new().ui(ui, |ui| {
                 self.file_menu(ui, controls, &mut commands);
                 stereo_menu(ui, controls, &mut commands);
+                play_menu(ui, controls, timeline, &mut commands);
                 ui.menu_button("Human", |ui| {
                     if item(ui, "Change Size...", "H") {
                         self.open_size_dialog(person);
                     }
                     if item(ui, "Restore Default Size", "Home") {
                         commands.push(Command::SizeRestore);
-                    }
-                    if item(ui, "Joint limits...", "") {
-                        self.limits_window = Some(LimitsWindow {
-                            limits: person.profile.limits.clone(),
-                        });
-                    }
-                    if item(ui, "People...", "") {
-                        self.people = self.library.names();
-                        self.people_window = Some(PeopleWindow {
-                            chosen: None,
-                            new_name: String::new(),
-                        });
                     }
                 });
                 let mode = controls.effective_mode();
@@ -187,20 +113,14 @@ impl Menus {
                 } else {
                     String::new()
                 };
-                let violations = match person.violations {
-                    1 => "1 limit violation".to_string(),
-                    n => format!("{n} limit violations"),
-                };
                 ui.label(format!(
-                    "{} · {mode} · {} frames · {violations}{eyes}",
-                    person.profile.name, controls.frames
+                    "{} · {mode} · {} frames{eyes}",
+                    person.name, controls.frames
                 ));
             });
         });
         let ctx = ui.ctx().clone();
         self.size_window(&ctx, &mut commands);
-        self.people_window(&ctx, &mut commands);
-        self.limits_window(&ctx, &person.profile.limits, &mut commands);
         self.prompt_window(&ctx, &mut commands);
         if let Some(message) = self.message.clone() {
             let mut open = true;
@@ -271,6 +191,7 @@ impl Menus {
             );
             ui.separator();
             for action in [
+                FileAction::OpenMotion,
                 FileAction::LoadBody,
                 FileAction::SaveBody,
                 FileAction::LoadData,
@@ -298,7 +219,6 @@ impl Menus {
         let Some(dialog) = &mut self.size_dialog else {
             return;
         };
-        let people = &self.people;
         let mut close = false;
         egui::Window::new("Size")
             .collapsible(false)
@@ -308,20 +228,8 @@ impl Menus {
                     .num_columns(2)
                     .show(ui, |ui| {
                         ui.label("Name");
-                        if ui.text_edit_singleline(&mut dialog.name).changed() {
-                            dialog.confirm_replace = false;
-                        }
+                        ui.text_edit_singleline(&mut dialog.name);
                         ui.end_row();
-                        if let Some(known) = dialog.other_person(people) {
-                            ui.label("");
-                            if ui
-                                .button(format!("Load \"{known}\" from the library"))
-                                .clicked()
-                            {
-                                commands.push(Command::PersonLoad(known.to_string()));
-                            }
-                            ui.end_row();
-                        }
                         for (measure, text) in &mut dialog.fields {
                             ui.label(measure.name());
                             ui.text_edit_singleline(text);
@@ -331,42 +239,11 @@ impl Menus {
                 if let Some(error) = &dialog.error {
                     ui.colored_label(egui::Color32::LIGHT_RED, error);
                 }
-                if dialog.confirm_replace {
-                    ui.colored_label(
-                        egui::Color32::YELLOW,
-                        format!(
-                            "\"{}\" is another person in the library: replace their file?",
-                            dialog.name.trim()
-                        ),
-                    );
-                }
                 ui.horizontal(|ui| {
-                    let ok = if dialog.confirm_replace {
-                        "Replace"
-                    } else {
-                        "OK"
-                    };
-                    if ui.button(ok).clicked() {
+                    if ui.button("OK").clicked() {
                         match dialog.commands() {
-                            Ok(_)
-                                if dialog.other_person(people).is_some()
-                                    && !dialog.confirm_replace =>
-                            {
-                                dialog.confirm_replace = true;
-                            }
                             Ok(chosen) => {
                                 commands.extend(chosen);
-                                // OK keeps the person in the library: under a new name a new
-                                // file, under their own or a confirmed name the one they have.
-                                commands.push(Command::PersonSave(
-                                    if dialog.other_person(people).is_some()
-                                        || people.iter().any(|n| same_name(n, &dialog.original))
-                                    {
-                                        Replace::Confirmed
-                                    } else {
-                                        Replace::Never
-                                    },
-                                ));
                                 close = true;
                             }
                             Err(error) => dialog.error = Some(error),
@@ -379,145 +256,6 @@ impl Menus {
             });
         if close {
             self.size_dialog = None;
-        }
-    }
-
-    fn limits_window(
-        &mut self,
-        ctx: &egui::Context,
-        limits: &JointLimits,
-        commands: &mut Vec<Command>,
-    ) {
-        let Some(window) = &mut self.limits_window else {
-            self.focused = None;
-            return;
-        };
-        if self.focused.is_none() {
-            window.limits = limits.clone();
-        }
-        let mut focused = None;
-        let mut open = true;
-        egui::Window::new("Joint limits")
-            .collapsible(false)
-            .open(&mut open)
-            .show(ctx, |ui| {
-                ui.label("Degrees. Hard: held inside the range when played; soft: reported.");
-                egui::ScrollArea::vertical()
-                    .max_height(420.0)
-                    .show(ui, |ui| {
-                        egui::Grid::new("limit fields")
-                            .num_columns(5)
-                            .striped(true)
-                            .show(ui, |ui| {
-                                for heading in ["joint", "axis", "min", "max", "hard"] {
-                                    ui.strong(heading);
-                                }
-                                ui.end_row();
-                                for joint in Joint::ALL {
-                                    let limit = window.limits.get_mut(joint);
-                                    for axis in Axis::ALL {
-                                        ui.label(if axis == Axis::X { joint.name() } else { "" });
-                                        ui.label(axis.name());
-                                        let range = &mut limit.axes[axis.index()];
-                                        if range_fields(ui, range) {
-                                            focused = Some((joint, axis));
-                                        }
-                                        if *range != limits.get(joint).range(axis) {
-                                            commands.push(Command::Limit {
-                                                joint,
-                                                axis,
-                                                min: range.min,
-                                                max: range.max,
-                                            });
-                                        }
-                                        if axis == Axis::X {
-                                            if ui.checkbox(&mut limit.clamped, "").changed() {
-                                                commands.push(Command::LimitClamped {
-                                                    joint,
-                                                    clamped: limit.clamped,
-                                                });
-                                            }
-                                        } else {
-                                            ui.label("");
-                                        }
-                                        ui.end_row();
-                                    }
-                                }
-                            });
-                    });
-                ui.horizontal(|ui| {
-                    if ui.button("Restore defaults").clicked() {
-                        commands.push(Command::LimitsRestore);
-                    }
-                    if ui.button("Save with the person").clicked() {
-                        commands.push(Command::PersonSave(Replace::Confirmed));
-                    }
-                });
-            });
-        self.focused = focused;
-        if !open {
-            self.limits_window = None;
-            self.focused = None;
-        }
-    }
-
-    fn people_window(&mut self, ctx: &egui::Context, commands: &mut Vec<Command>) {
-        let Some(window) = &mut self.people_window else {
-            return;
-        };
-        let mut open = true;
-        egui::Window::new("People")
-            .collapsible(false)
-            .open(&mut open)
-            .show(ctx, |ui| {
-                ui.label(format!("Library: {}", self.library.dir().display()));
-                if self.people.is_empty() {
-                    ui.label("Nobody yet: OK in Human › Change Size… keeps a person here.");
-                }
-                egui::ScrollArea::vertical()
-                    .max_height(240.0)
-                    .show(ui, |ui| {
-                        for name in &self.people {
-                            let chosen = window.chosen.as_ref() == Some(name);
-                            if ui.selectable_label(chosen, name).clicked() {
-                                window.chosen = Some(name.clone());
-                                window.new_name = name.clone();
-                            }
-                        }
-                    });
-                let Some(chosen) = window.chosen.clone() else {
-                    return;
-                };
-                ui.separator();
-                ui.horizontal(|ui| {
-                    if ui.button("Load").clicked() {
-                        commands.push(Command::PersonLoad(chosen.clone()));
-                    }
-                    if ui.button("Delete (to the trash)").clicked() {
-                        commands.push(Command::PersonDelete(chosen.clone()));
-                    }
-                });
-                ui.horizontal(|ui| {
-                    ui.label("New name:");
-                    ui.text_edit_singleline(&mut window.new_name);
-                    let new = window.new_name.trim();
-                    if ui
-                        .add_enabled(
-                            !new.is_empty() && new != chosen,
-                            egui::Button::new("Rename"),
-                        )
-                        .clicked()
-                    {
-                        commands.push(Command::PersonRename {
-                            old: chosen.clone(),
-                            new: new.to_string(),
-                        });
-                        window.chosen = Some(new.to_string());
-                    }
-                });
-            });
-        if !open {
-            self.people_window = None;
         }
     }
 
@@ -549,18 +287,6 @@ impl Menus {
 }
 
 impl SizeDialog {
-    /// The library's name for what is typed, when it is someone other than the person
-    /// being sized.
-    fn other_person<'a>(&self, people: &'a [String]) -> Option<&'a str> {
-        if same_name(&self.name, &self.original) {
-            return None;
-        }
-        people
-            .iter()
-            .find(|known| same_name(known, &self.name))
-            .map(String::as_str)
-    }
-
     /// The dialog's values as commands, or what is wrong with them (nothing is applied then).
     fn commands(&self) -> Result<Vec<Command>, String> {
         let name = self.name.trim();
@@ -654,26 +380,59 @@ fn stereo_menu(ui: &mut egui::Ui, controls: &Controls, commands: &mut Vec<Comman
     });
 }
 
-/// The min and max of one range, each kept within -360…360 and on its side of the other;
-/// true while either has the keyboard or is being dragged.
-fn range_fields(ui: &mut egui::Ui, range: &mut Range) -> bool {
-    let (min, max) = (range.min, range.max);
-    let low = ui.add(
-        egui::DragValue::new(&mut range.min)
-            .range(-360.0..=max)
-            .speed(1.0),
-    );
-    let high = ui.add(
-        egui::DragValue::new(&mut range.max)
-            .range(min..=360.0)
-            .speed(1.0),
-    );
-    [low, high]
-        .iter()
-        .any(|field| field.has_focus() || field.dragged())
+/// A menu item with its shortcut; closes the menu when clicked.
+/// Where playback stands, for the time slider.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Timeline {
+    pub position_s: f64,
+    pub duration_s: f64,
 }
 
-/// A menu item with its shortcut; closes the menu when clicked.
+/// Play/pause, stepping frame by frame, the speed and the time slider (the seed's SkillTec:
+/// "replay the scene one frame at a time").
+fn play_menu(
+    ui: &mut egui::Ui,
+    controls: &Controls,
+    timeline: Timeline,
+    commands: &mut Vec<Command>,
+) {
+    ui.menu_button("Play", |ui| {
+        toggle(
+            ui,
+            "Playing",
+            "Space",
+            controls.animation_on,
+            Command::Control(Control::Animation(Switch::Toggle)),
+            commands,
+        );
+        push_if(
+            item(ui, "Step Back", "B"),
+            Command::StepFrames(-1),
+            commands,
+        );
+        push_if(
+            item(ui, "Step Forward", "N"),
+            Command::StepFrames(1),
+            commands,
+        );
+        ui.separator();
+        let mut speed = controls.speed;
+        let slider = egui::Slider::new(&mut speed, MIN_SPEED..=MAX_SPEED)
+            .text("speed")
+            .suffix("×");
+        if ui.add(slider).changed() {
+            commands.push(Command::Control(Control::Speed(speed)));
+        }
+        let mut position = timeline.position_s;
+        let slider = egui::Slider::new(&mut position, 0.0..=timeline.duration_s.max(0.0))
+            .text("time")
+            .suffix(" s");
+        if ui.add(slider).changed() {
+            commands.push(Command::Seek(position));
+        }
+    });
+}
+
 fn item(ui: &mut egui::Ui, label: &str, shortcut: &str) -> bool {
     let clicked = ui
         .add(egui::Button::new(label).shortcut_text(shortcut))
@@ -722,11 +481,14 @@ pub fn shortcut(key: &Key, modifiers: ModifiersState) -> Option<Shortcut> {
         Key::Named(NamedKey::ArrowRight) => Command::Control(Control::Balance(Step::Up)),
         Key::Named(NamedKey::ArrowLeft) => Command::Control(Control::Balance(Step::Down)),
         Key::Named(NamedKey::Home) => Command::SizeRestore,
+        Key::Named(NamedKey::Space) => Command::Control(Control::Animation(Switch::Toggle)),
         Key::Character(text) => match text.to_lowercase().as_str() {
             "r" => Command::Control(Control::Rotation(Switch::Toggle)),
             "]" => Command::Control(Control::RotationSpeed(Step::Up)),
             "[" => Command::Control(Control::RotationSpeed(Step::Down)),
             "a" => Command::Control(Control::Animation(Switch::Toggle)),
+            "b" => Command::StepFrames(-1),
+            "n" => Command::StepFrames(1),
             "." => Command::Control(Control::Frames(Step::Up)),
             "," => Command::Control(Control::Frames(Step::Down)),
             "z" => Command::Control(Control::Zoom(Step::Up)),
@@ -760,12 +522,11 @@ mod tests {
 
     #[test]
     fn the_size_dialog_gives_every_measure_and_the_name_or_an_error() {
-        let profile = Profile::default();
-        let dir = tempfile::tempdir().unwrap();
-        let mut menus = Menus::new(Library::at(dir.path()));
+        let size = BodySize::default();
+        let mut menus = Menus::default();
         menus.open_size_dialog(&Person {
-            profile: &profile,
-            violations: 0,
+            name: "Human Model",
+            size: &size,
         });
         let dialog = menus.size_dialog.as_mut().unwrap();
         let commands = dialog.commands().unwrap();

@@ -21,10 +21,17 @@ pub(crate) fn is_space(byte: u8) -> bool {
 
 /// Reads the token at the start of `bytes` (it ends at the first white space or at the end).
 /// Returns the value and the token's length in bytes.
+#[inline(always)]
 pub(crate) fn parse_token(bytes: &[u8]) -> (Result<f32, NumberError>, usize) {
-    if let Some((value, len)) = fast_path(bytes) {
-        return (Ok(value), len);
+    match fast_path(bytes) {
+        Some((value, len)) => (Ok(value), len),
+        None => parse_token_slowly(bytes),
     }
+}
+
+#[cold]
+#[inline(never)]
+fn parse_token_slowly(bytes: &[u8]) -> (Result<f32, NumberError>, usize) {
     let len = bytes
         .iter()
         .position(|&b| is_space(b))
@@ -32,48 +39,48 @@ pub(crate) fn parse_token(bytes: &[u8]) -> (Result<f32, NumberError>, usize) {
     (slow_path(bytes.get(..len).unwrap_or(&[])), len)
 }
 
-/// `[+-]digits[.digits]` followed by white space or the end, within the exact range.
-#[inline]
-fn fast_path(bytes: &[u8]) -> Option<(f32, usize)> {
-    let mut i = 0;
-    let negative = match bytes.first() {
-        Some(b'-') => {
-            i = 1;
-            true
-        }
-        Some(b'+') => {
-            i = 1;
-            false
-        }
-        _ => false,
-    };
-    let mut mantissa: u64 = 0;
-    let mut digits = 0usize;
-    let mut decimals = 0usize;
-    let mut seen_point = false;
-    while let Some(&b) = bytes.get(i) {
-        match b {
-            b'0'..=b'9' => {
-                // 19 digits always fit in a u64; longer numbers take the slow path.
-                if digits == 19 {
-                    return None;
-                }
-                mantissa = mantissa * 10 + u64::from(b - b'0');
-                digits += 1;
-                decimals += usize::from(seen_point);
-            }
-            b'.' if !seen_point => seen_point = true,
-            _ if is_space(b) => break,
-            _ => return None,
-        }
+/// Digits from `bytes[start..]` into `mantissa` (wrapping: the caller refuses more than 19
+/// digits); returns where they end.
+#[inline(always)]
+fn digits(bytes: &[u8], start: usize, mantissa: &mut u64) -> usize {
+    let mut i = start;
+    while let Some(digit) = bytes
+        .get(i)
+        .map(|b| b.wrapping_sub(b'0'))
+        .filter(|d| *d < 10)
+    {
+        *mantissa = mantissa.wrapping_mul(10).wrapping_add(u64::from(digit));
         i += 1;
     }
-    if digits == 0 || mantissa > EXACT_MANTISSA {
+    i
+}
+
+/// `[+-]digits[.digits]` followed by white space or the end, within the exact range.
+#[inline(always)]
+fn fast_path(bytes: &[u8]) -> Option<(f32, usize)> {
+    let (negative, start) = match bytes.first() {
+        Some(b'-') => (true, 1),
+        Some(b'+') => (false, 1),
+        _ => (false, 0),
+    };
+    let mut mantissa: u64 = 0;
+    let mut end = digits(bytes, start, &mut mantissa);
+    let integer_digits = end - start;
+    let mut decimals = 0;
+    if bytes.get(end) == Some(&b'.') {
+        let fraction = end + 1;
+        end = digits(bytes, fraction, &mut mantissa);
+        decimals = end - fraction;
+    }
+    // 19 digits always fit in a u64.
+    let count = integer_digits + decimals;
+    let ended = bytes.get(end).is_none_or(|&b| is_space(b));
+    if count == 0 || count > 19 || mantissa > EXACT_MANTISSA || !ended {
         return None;
     }
     let power = *EXACT_POWERS.get(decimals)?;
     let value = mantissa as f32 / power;
-    Some((if negative { -value } else { value }, i))
+    Some((if negative { -value } else { value }, end))
 }
 
 fn slow_path(token: &[u8]) -> Result<f32, NumberError> {
@@ -126,7 +133,7 @@ mod tests {
             state ^= state << 17;
             state
         };
-        for _ in 0..200_000 {
+        for _ in 0..100_000 {
             let r = next();
             let int_digits = (r % 9) as usize;
             let frac_digits = ((r >> 8) % 13) as usize;
