@@ -19,7 +19,7 @@ fn refreshes(chunks: &[(Instant, Vec<u8>)]) -> Vec<(Instant, Refresh)> {
                 .into_iter()
                 .filter_map(|frame| match frame {
                     Frame::Refresh(refresh) => Some((*at, refresh)),
-                    Frame::Timing(_) => None,
+                    Frame::Timing(_) | Frame::Hold => None,
                 })
                 .collect::<Vec<_>>()
         })

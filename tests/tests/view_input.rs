@@ -167,6 +167,10 @@ fn shortcuts_menus_and_the_size_dialog() {
     assert_eq!(stats["body_name"], "Ann Lee", "{stats}");
     assert_eq!(stats["body_measures"]["torso_height"], 1.2, "{stats}");
     assert_eq!(stats["validation_errors"], 0, "{stderr}");
+    // OK kept the new person in the library.
+    let kept = std::fs::read_to_string(dir.path().join("people/ann-lee.toml"))
+        .expect("the size dialog's OK keeps Ann Lee in the library");
+    assert!(kept.contains("torso_height = 1.2"), "{kept}");
     // File › Save body profile… wrote the person as the dialog left them.
     let saved = std::fs::read_to_string(dir.path().join("ann.toml")).expect("ann.toml saved");
     assert!(

@@ -376,3 +376,169 @@ wait 2
         "stepping back returns to the frame"
     );
 }
+
+#[test]
+fn person_commands_keep_load_rename_and_trash_people() {
+    let dir = tempfile::tempdir().unwrap();
+    let script = write_script(
+        dir.path(),
+        "name Ann Lee
+size up_leg_height 0.6
+person save
+size up_leg_height 0.7
+person save
+person replace
+person rename Ann Lee -> Ann Smith
+size restore
+name Bob
+person save
+person load ann smith
+wait 2
+person delete Bob
+person load Bob
+",
+    );
+    let (stats, stderr) = view_ok(
+        &[
+            "--script",
+            &script,
+            "--exit-after-frames",
+            "8",
+            "--width",
+            "320",
+            "--height",
+            "240",
+        ],
+        dir.path(),
+    );
+    let library = dir.path().join("people");
+    let ann = std::fs::read_to_string(library.join("ann-smith.toml")).expect("Ann's file");
+    assert!(ann.contains("name = \"Ann Smith\""), "{ann}");
+    assert!(ann.contains("up_leg_height = 0.7"), "replaced: {ann}");
+    assert!(!library.join("ann-lee.toml").exists(), "renamed away");
+    let bob = std::fs::read_to_string(library.join("trash/bob.toml")).expect("Bob in the trash");
+    assert!(bob.contains("name = \"Bob\""), "{bob}");
+    assert!(!library.join("bob.toml").exists());
+    // The person at exit is the one loaded by name, under their new name.
+    assert_eq!(stats["body_name"], "Ann Smith", "{stats}");
+    assert_eq!(stats["body_measures"]["up_leg_height"], 0.7, "{stats}");
+    let errors = stats["script_errors"].as_array().unwrap();
+    let lines: Vec<u64> = errors.iter().map(|e| e["line"].as_u64().unwrap()).collect();
+    // Line 5: another "Ann Lee" without a confirmation; line 14: Bob is in the trash.
+    assert_eq!(lines, vec![5, 14], "{errors:?}\n{stderr}");
+    assert!(
+        errors[0]["message"]
+            .as_str()
+            .unwrap()
+            .contains("confirmation"),
+        "{errors:?}"
+    );
+}
+
+/// Pixels below the menu bar that `is_colour` accepts.
+fn count_pixels(image: &view_support::Image, is_colour: impl Fn(f32, f32, f32) -> bool) -> usize {
+    let skip = 24 * image.width as usize * 4;
+    image.pixels[skip..]
+        .chunks_exact(4)
+        .filter(|p| is_colour(f32::from(p[0]), f32::from(p[1]), f32::from(p[2])))
+        .count()
+}
+
+/// The range beads and spokes: yellow to orange without blue, which no part of the body is.
+fn range_colour(r: f32, g: f32, b: f32) -> bool {
+    r > 120.0 && g > 0.4 * r && b < 0.12 * r
+}
+
+/// The violation tint: magenta.
+fn violation_colour(r: f32, g: f32, b: f32) -> bool {
+    r > 120.0 && g < 0.3 * r && b > 0.6 * r
+}
+
+#[test]
+fn limit_commands_edit_show_tint_count_and_save() {
+    let dir = tempfile::tempdir().unwrap();
+    let script = write_script(
+        dir.path(),
+        "animation off
+stereo mode mono
+wait 2
+screenshot plain.png
+limit show l_shoulder z
+wait 2
+screenshot range.png
+limit show off
+limit l_knee x 200 300
+wait 2
+screenshot tinted.png
+limit l_knee clamped on
+body save limits.toml
+limit restore
+limit r_knee x 200 300
+limit r_knee w 0 1
+wait 2
+quit
+",
+    );
+    let (stats, stderr) = view_ok(
+        &["--script", &script, "--width", "480", "--height", "360"],
+        dir.path(),
+    );
+    let shot = |name: &str| view_support::read_png(&dir.path().join(name));
+    let (plain, range, tinted) = (shot("plain.png"), shot("range.png"), shot("tinted.png"));
+    assert_eq!(
+        count_pixels(&plain, range_colour),
+        0,
+        "no range drawn at first"
+    );
+    let beads = count_pixels(&range, range_colour);
+    // Abduction sweeps the arm in the frontal plane, the camera's view.
+    assert!(beads > 100, "the shoulder's range is drawn: {beads} pixels");
+    assert_eq!(count_pixels(&range, violation_colour), 0);
+    assert_eq!(
+        count_pixels(&plain, violation_colour),
+        0,
+        "the still pose is in range"
+    );
+    let tint = count_pixels(&tinted, violation_colour);
+    assert!(
+        tint > 100,
+        "the shank outside 200…300° is tinted: {tint} pixels"
+    );
+    assert_eq!(count_pixels(&tinted, range_colour), 0, "`limit show off`");
+
+    let saved = std::fs::read_to_string(dir.path().join("limits.toml")).unwrap();
+    assert!(
+        saved.contains(
+            "[limits.l_knee]\nx = [200.0, 300.0]\ny = [0.0, 0.0]\nz = [0.0, 0.0]\nclamped = true"
+        ),
+        "{saved}"
+    );
+    // The count at exit is the list `animate --limits warn` gives for the same limits, which
+    // is longer than the default limits' (the right knee is below 200° at every key).
+    let warnings = |profile: Option<&std::path::Path>| {
+        let mut args = vec!["animate", "--frames", "2", "--limits", "warn"];
+        let path;
+        if let Some(profile) = profile {
+            path = profile.to_string_lossy().into_owned();
+            args.extend(["--body", &path]);
+        }
+        let animate = e2e::mannequin(&args);
+        assert!(animate.status.success(), "{}", e2e::stderr_of(&animate));
+        e2e::stderr_of(&animate)
+            .lines()
+            .filter(|l| l.contains("above its maximum") || l.contains("below its minimum"))
+            .count()
+    };
+    let right_knee = dir.path().join("right-knee.toml");
+    std::fs::write(&right_knee, "[limits.r_knee]\nx = [200.0, 300.0]\n").unwrap();
+    let expected = warnings(Some(&right_knee));
+    assert!(expected > warnings(None), "{expected}");
+    assert_eq!(
+        stats["limit_violations"].as_u64().unwrap() as usize,
+        expected,
+        "{stats}"
+    );
+    let errors = stats["script_errors"].as_array().unwrap();
+    assert_eq!(errors.len(), 1, "{errors:?}\n{stderr}");
+    assert_eq!(errors[0]["line"], 16, "{errors:?}");
+}

@@ -3,6 +3,7 @@
 //! upward part forward; a positive z rotation swings a hanging part toward +x (the body's left);
 //! a positive y rotation turns a part's front toward +x.
 
+use crate::pose::Pose;
 use crate::skeleton::{Axis, Joint, Side, JOINT_COUNT};
 
 /// The allowed interval of one rotation, degrees, `min <= max`.
@@ -68,6 +69,16 @@ impl JointLimits {
 
     pub fn get_mut(&mut self, joint: Joint) -> &mut JointLimit {
         &mut self.joints[joint.index()]
+    }
+
+    /// The joints whose angles in `pose` lie outside their ranges on some axis.
+    pub fn violated_by<'a>(&'a self, pose: &'a Pose) -> impl Iterator<Item = Joint> + 'a {
+        Joint::ALL.into_iter().filter(move |&joint| {
+            let limit = self.get(joint);
+            Axis::ALL
+                .into_iter()
+                .any(|axis| !limit.range(axis).contains(pose.angle(joint.child(), axis)))
+        })
     }
 }
 
@@ -149,6 +160,19 @@ mod tests {
                 assert!(range.min <= range.max, "{joint:?} {axis:?}");
             }
         }
+    }
+
+    #[test]
+    fn a_pose_violates_the_joints_it_takes_out_of_range() {
+        let limits = JointLimits::default();
+        let mut pose = Pose::default();
+        assert_eq!(limits.violated_by(&pose).count(), 0);
+        pose.set_angle(Joint::LKnee.child(), Axis::X, -10.0);
+        pose.set_angle(Joint::RHip.child(), Axis::X, 20.0);
+        assert_eq!(
+            limits.violated_by(&pose).collect::<Vec<_>>(),
+            [Joint::LKnee]
+        );
     }
 
     #[test]

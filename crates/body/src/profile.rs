@@ -157,6 +157,9 @@ impl Profile {
         ];
         let mut size = BodySize::default();
         for (measure, value) in values {
+            // To 0.1 mm: the profile then prints `0.09`, as a person writes it, not the f32
+            // noise of the fractions (`0.089999996`).
+            let value = (value * 1e4).round() / 1e4;
             size.set(measure, value)
                 .map_err(|e| ProfileError::Implausible {
                     path: PathBuf::from("<from stature>"),
@@ -453,6 +456,17 @@ mod tests {
             hip.range(Axis::Z),
             JointLimits::default().get(Joint::LHip).range(Axis::Z)
         );
+    }
+
+    #[test]
+    fn stature_profiles_print_measures_as_people_write_them() {
+        let text = Profile::from_stature(1.8, "Alex").unwrap().to_toml();
+        assert!(text.contains("up_arm_width = 0.09\n"), "{text}");
+        assert!(text.contains("foot = 0.2736\n"), "{text}");
+        for line in text.lines().filter(|l| l.contains(" = 0.")) {
+            let decimals = line.rsplit('.').next().unwrap_or_default();
+            assert!(decimals.len() <= 4, "more than 0.1 mm: {line}");
+        }
     }
 
     #[test]

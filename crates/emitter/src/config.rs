@@ -243,6 +243,8 @@ pub struct LinesProtocol {
     pub right: ModemLines,
     /// Before the first refresh, during the dark gap / after the open time, and after stopping.
     pub idle: ModemLines,
+    /// Both shutters open: held while the screen shows both eyes at once (not frame-sequential).
+    pub open: ModemLines,
 }
 
 impl Default for LinesProtocol {
@@ -257,6 +259,8 @@ impl Default for LinesProtocol {
                 rts: false,
             },
             idle: ModemLines::default(),
+            // DTR powers these emitters; unpowered LCD shutters are clear.
+            open: ModemLines::default(),
         }
     }
 }

@@ -6,7 +6,7 @@ use std::fmt;
 use std::io;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::mpsc::{self, Receiver, RecvTimeoutError, SyncSender, TrySendError};
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
@@ -36,21 +36,71 @@ pub struct Driver {
     thread: Option<JoinHandle<DriverReport>>,
 }
 
-/// The render loop's handle: cheap to clone, and [`Reporter::report`] never blocks.
+/// The render loop's handle: cheap to clone, and neither of its calls ever blocks.
 #[derive(Clone)]
 pub struct Reporter {
-    sender: SyncSender<VsyncReport>,
+    sender: SyncSender<Message>,
     dropped: Arc<AtomicU64>,
+    /// A hold the full queue turned away: sent ahead of the next report, or picked up by the
+    /// timing thread once it has drained the queue.
+    held_back: Arc<Mutex<Option<Instant>>>,
+}
+
+/// What the presenter tells the timing thread, in order.
+enum Message {
+    Refresh(VsyncReport),
+    /// From this vblank on the screen shows both eyes at once.
+    Hold(Instant),
 }
 
 impl Reporter {
     /// Hands one refresh to the timing thread. When the thread is behind by a full queue the
     /// report is dropped and counted ([`DriverReport::dropped_reports`]); it never waits.
+    /// After a [`Reporter::hold`], the next report resumes the shutters with its own eye.
     pub fn report(&self, report: VsyncReport) {
-        if let Err(TrySendError::Full(_)) = self.sender.try_send(report) {
+        if !self.send_held_back() {
+            self.dropped.fetch_add(1, Ordering::Relaxed);
+            return;
+        }
+        if let Err(TrySendError::Full(_)) = self.sender.try_send(Message::Refresh(report)) {
             self.dropped.fetch_add(1, Ordering::Relaxed);
         }
     }
+
+    /// From the vblank at `at`, the screen shows both eyes' images at once (anaglyph,
+    /// side by side, mono): the shutters stop alternating and stay open where the protocol
+    /// can say so, or go quiet so the glasses clear. Never lost to a full queue.
+    pub fn hold(&self, at: Instant) {
+        if !self.send_held_back() {
+            *lock(&self.held_back) = Some(at);
+            return;
+        }
+        if let Err(TrySendError::Full(_)) = self.sender.try_send(Message::Hold(at)) {
+            *lock(&self.held_back) = Some(at);
+        }
+    }
+
+    /// Sends a hold the queue turned away earlier; false while the queue is still full.
+    fn send_held_back(&self) -> bool {
+        let mut held_back = lock(&self.held_back);
+        let Some(at) = *held_back else {
+            return true;
+        };
+        match self.sender.try_send(Message::Hold(at)) {
+            Err(TrySendError::Full(_)) => false,
+            _ => {
+                *held_back = None;
+                true
+            }
+        }
+    }
+}
+
+/// The held-back hold stays usable even if a holder panicked: it is a plain value.
+fn lock(held_back: &Mutex<Option<Instant>>) -> std::sync::MutexGuard<'_, Option<Instant>> {
+    held_back
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner)
 }
 
 /// What the driver did, returned by [`Driver::stop`].
@@ -125,6 +175,7 @@ impl Driver {
         let link = open_link(&*connector, &mut output)?;
         let (sender, receiver) = mpsc::sync_channel(REPORT_QUEUE);
         let dropped = Arc::new(AtomicU64::new(0));
+        let held_back = Arc::new(Mutex::new(None));
         let stop = Arc::new(AtomicBool::new(false));
         let source = match config.vsync {
             VsyncSource::Presenter => Source::Presenter(receiver),
@@ -148,7 +199,10 @@ impl Driver {
             stop: Arc::clone(&stop),
             spin_margin: config.spin_margin,
             shown: None,
+            holding: false,
+            next_sequence: 0,
             dropped: Arc::clone(&dropped),
+            held_back: Arc::clone(&held_back),
             report: DriverReport {
                 refreshes: 0,
                 eyes_sent: 0,
@@ -170,7 +224,11 @@ impl Driver {
             .spawn(move || thread.run(realtime))
             .map_err(EmitterError::Thread)?;
         Ok(Driver {
-            reporter: Reporter { sender, dropped },
+            reporter: Reporter {
+                sender,
+                dropped,
+                held_back,
+            },
             stop,
             thread: Some(handle),
         })
@@ -215,7 +273,7 @@ fn open_link(
 }
 
 enum Source {
-    Presenter(Receiver<VsyncReport>),
+    Presenter(Receiver<Message>),
     Simulated(SimulatedVsync),
 }
 
@@ -280,7 +338,8 @@ impl SimulatedVsync {
 
 struct Action {
     at: Instant,
-    /// Which accepted report it belongs to, counting from 0 (refresh numbers may restart).
+    /// Which accepted report or hold it belongs to, counting from 0 (refresh numbers may
+    /// restart).
     sequence: u64,
     /// From a presenter report that came after its time: not a measure of the thread.
     late: bool,
@@ -290,6 +349,8 @@ struct Action {
 enum ActionKind {
     Show(Show),
     Close,
+    /// Both shutters open (or quiet) until the next report's show.
+    Hold,
 }
 
 struct Reconnect {
@@ -309,9 +370,13 @@ struct TimingThread {
     source: Source,
     stop: Arc<AtomicBool>,
     spin_margin: Duration,
-    /// The sequence number of the last report shown.
+    /// The sequence number of the last report shown or hold begun.
     shown: Option<u64>,
+    /// The last action shown was a hold: a reopened port is put back in it.
+    holding: bool,
+    next_sequence: u64,
     dropped: Arc<AtomicU64>,
+    held_back: Arc<Mutex<Option<Instant>>>,
     report: DriverReport,
 }
 
@@ -336,15 +401,40 @@ impl TimingThread {
 
     fn take_reports(&mut self) {
         loop {
-            let report = match &mut self.source {
+            let message = match &mut self.source {
                 Source::Presenter(receiver) => receiver.try_recv().ok(),
-                Source::Simulated(simulated) => simulated.next_if_due(Instant::now()),
+                Source::Simulated(simulated) => {
+                    simulated.next_if_due(Instant::now()).map(Message::Refresh)
+                }
             };
-            match report {
-                Some(report) => self.accept(report),
-                None => return,
+            match message {
+                Some(message) => self.take(message),
+                None => break,
             }
         }
+        // The queue is drained: a hold it turned away comes after everything in it.
+        let held_back = lock(&self.held_back).take();
+        if let Some(at) = held_back {
+            self.hold(at);
+        }
+    }
+
+    fn take(&mut self, message: Message) {
+        match message {
+            Message::Refresh(report) => self.accept(report),
+            Message::Hold(at) => self.hold(at),
+        }
+    }
+
+    fn hold(&mut self, at: Instant) {
+        let sequence = self.next_sequence;
+        self.next_sequence += 1;
+        self.schedule(Action {
+            at: at + self.output.show_delay(),
+            sequence,
+            late: at < Instant::now(),
+            kind: ActionKind::Hold,
+        });
     }
 
     /// Waits for a report (or the simulated clock), but no later than the spin before the
@@ -355,10 +445,10 @@ impl TimingThread {
         if let Some(at) = next_action {
             until = until.min(at.checked_sub(self.spin_margin).unwrap_or(at));
         }
-        let report = match &mut self.source {
+        let message = match &mut self.source {
             Source::Presenter(receiver) => {
                 match receiver.recv_timeout(until.saturating_duration_since(now)) {
-                    Ok(report) => Some(report),
+                    Ok(message) => Some(message),
                     Err(RecvTimeoutError::Timeout) => None,
                     // The driver keeps a sender, so this only happens while it is dropped.
                     Err(RecvTimeoutError::Disconnected) => {
@@ -372,8 +462,8 @@ impl TimingThread {
                 None
             }
         };
-        if let Some(report) = report {
-            self.accept(report);
+        if let Some(message) = message {
+            self.take(message);
         }
     }
 
@@ -391,7 +481,8 @@ impl TimingThread {
             }
             Update::Accepted => {}
         }
-        let sequence = self.report.refreshes;
+        let sequence = self.next_sequence;
+        self.next_sequence += 1;
         self.report.refreshes += 1;
         let vblank = self.model.vblank(report.refresh).unwrap_or(report.at);
         let period = self.model.period();
@@ -438,6 +529,7 @@ impl TimingThread {
                     return;
                 }
                 self.shown = Some(action.sequence);
+                self.holding = false;
                 let Some(link) = self.link.as_mut() else {
                     self.report.skipped_while_disconnected += 1;
                     return;
@@ -457,6 +549,26 @@ impl TimingThread {
                     return;
                 };
                 self.output.close(&mut **link)
+            }
+            ActionKind::Hold => {
+                // A later report has taken over.
+                if self.shown.is_some_and(|shown| shown > action.sequence) {
+                    return;
+                }
+                self.shown = Some(action.sequence);
+                self.holding = true;
+                if let Some(every) = self.output.hold_repeat() {
+                    self.schedule(Action {
+                        at: action.at.max(Instant::now()) + every,
+                        sequence: action.sequence,
+                        late: false,
+                        kind: ActionKind::Hold,
+                    });
+                }
+                let Some(link) = self.link.as_mut() else {
+                    return;
+                };
+                self.output.hold(&mut **link)
             }
         };
         if !action.late {
@@ -528,7 +640,14 @@ impl TimingThread {
             }
         };
         self.join_reconnect();
-        match self.output.setup(&mut *link) {
+        let setup = self.output.setup(&mut *link).and_then(|()| {
+            if self.holding {
+                self.output.hold(&mut *link)
+            } else {
+                Ok(())
+            }
+        });
+        match setup {
             Ok(()) => {
                 let away = self.lost_at.map_or(Duration::ZERO, |lost| lost.elapsed());
                 tracing::info!(

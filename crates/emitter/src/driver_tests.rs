@@ -492,3 +492,162 @@ fn a_presenter_that_counts_again_from_zero_is_followed() {
     assert_eq!(String::from_utf8_lossy(&sent), "LRLRLRRLRLRL");
     assert_eq!(report.model_resets, 1);
 }
+
+/// The presenter's eye of refresh `refresh`: images alternate from the left.
+fn alternating_eye(refresh: u64) -> Eye {
+    if refresh.is_multiple_of(2) {
+        Left
+    } else {
+        Right
+    }
+}
+
+/// Ten alternating refreshes, a hold from refresh 10 lasting `hold` (the screen showing both
+/// eyes, its refreshes not reported), then ten more from where the presenter's count has got to.
+/// Returns the recorded events and the vblanks of the hold and of the first refresh after it.
+fn run_with_hold(config: Config, hold: Duration) -> (Vec<Recorded>, Instant, Instant, u64) {
+    let recording = Recording::new();
+    let driver = start(config, &recording);
+    let reporter = driver.reporter();
+    let first = Instant::now() + Duration::from_millis(20);
+    let vblank = |refresh: u64| first + PERIOD * refresh as u32;
+    let report = |refresh: u64| {
+        reporter.report(VsyncReport {
+            at: vblank(refresh),
+            eye: alternating_eye(refresh),
+            refresh,
+        })
+    };
+    (0..10).for_each(report);
+    reporter.hold(vblank(10));
+    let resumed = 10 + (hold.as_micros() / PERIOD.as_micros()) as u64;
+    // A presenter reports a refresh about when it is presented, not the whole hold ahead.
+    std::thread::sleep(vblank(resumed).saturating_duration_since(Instant::now()) / 2);
+    (resumed..resumed + 10).for_each(report);
+    std::thread::sleep(vblank(resumed + 12).saturating_duration_since(Instant::now()));
+    wait_until_quiet(&recording);
+    driver.stop().unwrap();
+    (recording.events(), vblank(10), vblank(resumed), resumed)
+}
+
+#[test]
+fn lines_hold_both_shutters_open_and_resume_with_the_eye_on_screen() {
+    let lines = LinesProtocol {
+        open: ModemLines {
+            dtr: false,
+            rts: true,
+        },
+        ..LinesProtocol::default()
+    };
+    let config = Config::new("/dev/recorded", Protocol::Lines(lines));
+    let (events, hold_at, resumed_at, resumed) = run_with_hold(config, Duration::from_millis(100));
+    // Idle is left out: right to open passes through it (never through the left eye).
+    // The first idle → left passes through RTS alone, these open levels: not a hold.
+    let states: Vec<(Instant, ModemLines)> =
+        settled_states(&events, &[lines.left, lines.right, lines.open])
+            .into_iter()
+            .skip_while(|&(_, levels)| levels == lines.open)
+            .collect();
+    let levels: Vec<ModemLines> = states.iter().map(|&(_, levels)| levels).collect();
+    let mut expected: Vec<ModemLines> = (0..10).map(|r| lines.levels(alternating_eye(r))).collect();
+    expected.push(lines.open);
+    expected.extend((resumed..resumed + 10).map(|r| lines.levels(alternating_eye(r))));
+    assert_eq!(levels, expected);
+    let opened = states[10].0;
+    let back = states[11].0;
+    assert!(opened >= hold_at && back >= resumed_at, "nothing early");
+    assert!(
+        back - opened >= Duration::from_millis(90),
+        "held for the hold"
+    );
+}
+
+/// The framed stream cut into frames by their length bytes.
+fn split_frames(mut bytes: &[u8]) -> Vec<Vec<u8>> {
+    let mut frames = Vec::new();
+    while bytes.len() >= 4 {
+        assert_eq!(
+            bytes[0],
+            frame::START,
+            "a frame starts at every frame's end"
+        );
+        let length = bytes[2] as usize + 4;
+        frames.push(bytes[..length].to_vec());
+        bytes = &bytes[length..];
+    }
+    assert!(bytes.is_empty(), "no partial frame");
+    frames
+}
+
+#[test]
+fn framed_says_hold_repeats_it_and_resumes_with_timing_then_the_eye() {
+    let (events, _, _, resumed) = run_with_hold(
+        Config::new("/dev/recorded", Protocol::Framed),
+        Duration::from_millis(700),
+    );
+    let bytes: Vec<u8> = writes(&events).into_iter().flat_map(|(_, b)| b).collect();
+    let frames = split_frames(&bytes);
+    let kinds: Vec<u8> = frames.iter().map(|f| f[1]).collect();
+    let holds = kinds.iter().filter(|&&k| k == frame::TYPE_HOLD).count();
+    // Said at once and again every 500 ms while it lasts.
+    assert!((2..=3).contains(&holds), "{holds} holds in 700 ms");
+    let mut expected = vec![frame::TYPE_CONFIG];
+    expected.extend([frame::TYPE_EYE; 10]);
+    expected.extend(vec![frame::TYPE_HOLD; holds]);
+    expected.push(frame::TYPE_CONFIG);
+    expected.extend([frame::TYPE_EYE; 10]);
+    assert_eq!(kinds, expected);
+    assert!(frames
+        .iter()
+        .filter(|f| f[1] == frame::TYPE_HOLD)
+        .all(|f| *f == frame::encode_hold()));
+    let first_back = &frames[12 + holds];
+    assert_eq!(
+        first_back[3] & 1,
+        u8::from(alternating_eye(resumed) == Right),
+        "the eye on screen"
+    );
+    assert_eq!(
+        &first_back[4..8],
+        &(resumed as u32).to_le_bytes(),
+        "the first refresh after the hold"
+    );
+}
+
+#[test]
+fn bytes_and_vesa_go_quiet_during_a_hold() {
+    let (events, hold_at, resumed_at, resumed) = run_with_hold(
+        Config::new("/dev/recorded", Protocol::Bytes(BytesProtocol::default())),
+        Duration::from_millis(100),
+    );
+    let writes = writes(&events);
+    assert!(writes
+        .iter()
+        .all(|(at, _)| *at < hold_at + PERIOD || *at >= resumed_at));
+    let sent: Vec<u8> = writes.into_iter().flat_map(|(_, b)| b).collect();
+    let expected: Vec<u8> = (0..10)
+        .chain(resumed..resumed + 10)
+        .map(|r| {
+            if alternating_eye(r) == Left {
+                b'L'
+            } else {
+                b'R'
+            }
+        })
+        .collect();
+    assert_eq!(sent, expected);
+
+    let vesa = VesaProtocol::default();
+    let (events, _, _, resumed) = run_with_hold(
+        Config::new("/dev/recorded", Protocol::Vesa(vesa)),
+        Duration::from_millis(100),
+    );
+    let off = ModemLines::default();
+    let states: Vec<ModemLines> =
+        settled_states(&events, &[vesa.levels(Left), vesa.levels(Right), off])
+            .into_iter()
+            .map(|(_, levels)| levels)
+            .collect();
+    assert_eq!(states[11], off, "unpowered during the hold: {states:?}");
+    assert_eq!(states[12], vesa.levels(alternating_eye(resumed)));
+}

@@ -10,8 +10,13 @@ use crate::Eye;
 pub const START: u8 = 0xA5;
 pub const TYPE_CONFIG: u8 = 0x01;
 pub const TYPE_EYE: u8 = 0x02;
+pub const TYPE_HOLD: u8 = 0x03;
 pub const CONFIG_LENGTH: u8 = 17;
 pub const EYE_LENGTH: u8 = 7;
+pub const HOLD_LENGTH: u8 = 0;
+
+/// How often a hold is repeated while it lasts, so a receiver that started late learns it.
+pub const HOLD_EVERY: std::time::Duration = std::time::Duration::from_millis(500);
 
 /// The emitter's own timing: sent on connect, after the vsync estimate resets, and every
 /// [`CONFIG_EVERY`] refreshes so a receiver that missed it catches up.
@@ -86,6 +91,11 @@ pub fn encode_eye(eye: &FrameEye) -> Vec<u8> {
     frame(TYPE_EYE, &payload)
 }
 
+/// Both shutters open until the next refresh frame: the screen shows both eyes at once.
+pub fn encode_hold() -> Vec<u8> {
+    frame(TYPE_HOLD, &[])
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -107,6 +117,11 @@ mod tests {
         assert_eq!(bytes.len(), 11);
         assert_eq!(&bytes[..10], &[0xA5, 0x02, 7, 0b11, 4, 3, 2, 1, 6, 5]);
         assert_eq!(bytes[10], crc8(&bytes[1..10]));
+    }
+
+    #[test]
+    fn hold_frame_layout() {
+        assert_eq!(encode_hold(), [0xA5, 0x03, 0, crc8(&[0x03, 0])]);
     }
 
     #[test]

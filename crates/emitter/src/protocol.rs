@@ -103,6 +103,25 @@ impl Output {
         }
     }
 
+    /// The screen shows both eyes at once: both shutters open where the protocol can say so
+    /// (`lines`: its open levels; `framed`: a hold frame), otherwise quiet so the glasses clear
+    /// (`vesa`: both lines drop, unpowering the adapter; `bytes`: no byte). The next refresh
+    /// resumes; the framed emitter hears its timing again first.
+    pub(crate) fn hold(&mut self, link: &mut dyn SerialLink) -> io::Result<()> {
+        self.config_due = true;
+        match self.protocol {
+            Protocol::Lines(lines) => self.set_lines(link, lines.open),
+            Protocol::Vesa(_) => self.set_lines(link, ModemLines::default()),
+            Protocol::Bytes(_) => Ok(()),
+            Protocol::Framed => link.write(&frame::encode_hold()),
+        }
+    }
+
+    /// How often a hold is said again while it lasts: only frames can be missed by a receiver.
+    pub(crate) fn hold_repeat(&self) -> Option<Duration> {
+        matches!(self.protocol, Protocol::Framed).then_some(frame::HOLD_EVERY)
+    }
+
     /// The state to leave the port in: idle lines.
     pub(crate) fn idle(&mut self, link: &mut dyn SerialLink) -> io::Result<()> {
         match self.protocol {

@@ -1,7 +1,10 @@
-//! `mannequin body`: profiles on stdout, and checking a profile file.
+//! `mannequin body`: profiles on stdout, checking a profile file, and the people library.
 
 use body::{Body, Profile};
 use std::path::PathBuf;
+
+use crate::output::{write_file, Existing};
+use crate::people::{LibraryArgs, NeedsConfirmation, Replace, Saved};
 
 #[derive(clap::Subcommand)]
 pub enum BodyCommand {
@@ -15,6 +18,33 @@ pub enum BodyCommand {
     },
     /// Check a profile file: valid TOML, every measure finite, positive and plausible.
     Check { file: PathBuf },
+    /// The people in the library: name and file, one a line.
+    List {
+        #[command(flatten)]
+        library: LibraryArgs,
+    },
+    /// Print the profile of a person in the library.
+    Show {
+        name: String,
+        #[command(flatten)]
+        library: LibraryArgs,
+    },
+    /// Add a profile file to the library under the name inside it.
+    Import {
+        file: PathBuf,
+        /// Replace a different person of the same name already in the library.
+        #[arg(long)]
+        replace: bool,
+        #[command(flatten)]
+        library: LibraryArgs,
+    },
+    /// Write a person from the library to a new profile file.
+    Export {
+        name: String,
+        file: PathBuf,
+        #[command(flatten)]
+        library: LibraryArgs,
+    },
 }
 
 pub fn run(command: BodyCommand) -> anyhow::Result<()> {
@@ -31,6 +61,57 @@ pub fn run(command: BodyCommand) -> anyhow::Result<()> {
                 file.display(),
                 profile.name
             );
+        }
+        BodyCommand::List { library } => {
+            let library = library.open()?;
+            let (people, unreadable) = library.people()?;
+            for person in &people {
+                println!("{}\t{}", person.profile.name, person.file.display());
+            }
+            for problem in &unreadable {
+                tracing::warn!("skipped: {problem}");
+            }
+            if people.is_empty() {
+                tracing::info!("no people in {}", library.dir().display());
+            }
+        }
+        BodyCommand::Show { name, library } => {
+            print!("{}", library.open()?.get(&name)?.profile.to_toml())
+        }
+        BodyCommand::Import {
+            file,
+            replace,
+            library,
+        } => {
+            let profile = Profile::load(&file)?;
+            let replace = if replace {
+                Replace::Confirmed
+            } else {
+                Replace::Never
+            };
+            let saved =
+                library
+                    .open()?
+                    .save(&profile, replace)
+                    .map_err(|error| match error.downcast_ref::<NeedsConfirmation>() {
+                        Some(needs) => anyhow::anyhow!("{needs}: give --replace to replace them"),
+                        None => error,
+                    })?;
+            let done = match saved {
+                Saved::Created(_) => "added",
+                Saved::Replaced(_) => "replaced",
+                Saved::Unchanged(_) => "already there, unchanged",
+            };
+            println!("\"{}\" {done}: {}", profile.name, saved.file().display());
+        }
+        BodyCommand::Export {
+            name,
+            file,
+            library,
+        } => {
+            let person = library.open()?.get(&name)?;
+            write_file(&file, person.profile.to_toml().as_bytes(), Existing::Keep)?;
+            println!("\"{}\" written to {}", person.profile.name, file.display());
         }
     }
     Ok(())

@@ -163,6 +163,7 @@ fn protocol(args: &RunArgs) -> Result<Protocol> {
                 left: args.lines_left.unwrap_or(meka.left),
                 right: args.lines_right.unwrap_or(meka.right),
                 idle: args.lines_idle.unwrap_or(meka.idle),
+                open: meka.open,
             })
         }
         ProtocolName::Vesa => {

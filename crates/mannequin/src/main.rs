@@ -6,6 +6,7 @@ mod convert_cmd;
 mod emitter_cmd;
 mod motion;
 mod output;
+mod people;
 mod render_cmd;
 mod scene;
 mod view;

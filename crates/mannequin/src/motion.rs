@@ -8,6 +8,8 @@ use body::{Body, Ground, Pose, PosedBody, Profile};
 use glam::Vec3;
 use std::path::{Path, PathBuf};
 
+use crate::people::LibraryArgs;
+
 #[derive(clap::Args, Clone, Debug)]
 pub struct MotionArgs {
     /// A motion: a BVH capture (retargeted onto the body), a clip (TOML) or the seed's
@@ -29,8 +31,13 @@ pub struct MotionArgs {
     #[arg(long, value_enum)]
     pub ground: Option<GroundArg>,
     /// A body profile (TOML) as written by `mannequin body`.
-    #[arg(long = "body", value_name = "PROFILE")]
+    #[arg(long = "body", value_name = "PROFILE", conflicts_with = "person")]
     pub body: Option<PathBuf>,
+    /// A person from the people library, by name (see `mannequin body list`).
+    #[arg(long, value_name = "NAME")]
+    pub person: Option<String>,
+    #[command(flatten)]
+    pub library: LibraryArgs,
     /// What to do with joint angles beyond the person's limits.
     #[arg(long, value_enum, default_value = "warn")]
     pub limits: LimitArg,
@@ -79,9 +86,10 @@ impl Motion {
     /// Loads and checks; `frames_per_second` names frames in reports for clips without a rate
     /// of their own.
     pub fn load(args: &MotionArgs, frames_per_second: u32) -> anyhow::Result<Motion> {
-        let profile = match &args.body {
-            Some(path) => Profile::load(path)?,
-            None => Profile::default(),
+        let profile = match (&args.body, &args.person) {
+            (Some(path), _) => Profile::load(path)?,
+            (None, Some(name)) => args.library.open()?.get(name)?.profile,
+            (None, None) => Profile::default(),
         };
         let body = Body::new(profile.size.clone());
         let (clip, source) = load_clip(args, &body)?;
@@ -144,9 +152,13 @@ impl Motion {
 
     /// The pose of a frame, held inside the person's clamped limits.
     pub fn pose(&self, frame: u64, frames_per_second: u32) -> Pose {
-        self.clip
-            .sample_frame(frame, frames_per_second)
+        self.sample(frame, frames_per_second)
             .clamped(&self.profile.limits)
+    }
+
+    /// The pose of a frame as the clip has it, limits aside.
+    pub fn sample(&self, frame: u64, frames_per_second: u32) -> Pose {
+        self.clip.sample_frame(frame, frames_per_second)
     }
 
     /// The floor point the view centres on for a posed frame of this motion.
@@ -159,8 +171,12 @@ impl Motion {
 
     /// The body posed and grounded at a frame.
     pub fn pose_into(&self, frame: u64, frames_per_second: u32, out: &mut PosedBody) {
-        let pose = self.pose(frame, frames_per_second);
-        self.body.pose_into_grounded(&pose, self.ground, out);
+        self.place(&self.pose(frame, frames_per_second), out);
+    }
+
+    /// The body in `pose`, grounded as this motion is.
+    pub fn place(&self, pose: &Pose, out: &mut PosedBody) {
+        self.body.pose_into_grounded(pose, self.ground, out);
     }
 }
 

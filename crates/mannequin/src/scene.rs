@@ -1,8 +1,8 @@
 //! The program's wiring from a posed body to the renderer's primitives: a colour per part,
 //! a floor and a camera sized to the body. Shared by `mannequin render` and the viewer.
 
-use body::{Body, Part, PosedBody, Side};
-use glam::Vec3;
+use body::{Axis, Body, Joint, Part, Pose, PosedBody, Range, Side};
+use glam::{Mat4, Quat, Vec3};
 use render::{Floor, Primitive, Scene, Shape, StereoCamera};
 
 /// The seed's default body stands about this tall (model units); the renderer's default
@@ -39,9 +39,22 @@ fn shape(shape: body::Shape) -> Shape {
     }
 }
 
+/// Parts outside their range of motion (see [`tinted_body_scene`]): a magenta no part has.
+const VIOLATION_COLOR: [f32; 4] = [0.85, 0.02, 0.70, 1.0];
+/// The range drawn for the joint limits dialog: beads along the arc, spokes at its ends.
+const RANGE_COLOR: [f32; 4] = [1.0, 0.85, 0.0, 1.0];
+const RANGE_END_COLOR: [f32; 4] = [1.0, 0.5, 0.0, 1.0];
+/// Beads along a range's arc: one every few degrees, at least two.
+const DEGREES_PER_BEAD: f32 = 6.0;
+
 /// The scene of one posed body standing on a floor sized to its stature, centred on `centre`
 /// (x and z; the view follows a body that travels).
 pub fn body_scene(body: &Body, posed: &PosedBody, centre: Vec3) -> Scene {
+    tinted_body_scene(body, posed, centre, &[])
+}
+
+/// As [`body_scene`], with the parts in `tinted` drawn in the violation colour.
+pub fn tinted_body_scene(body: &Body, posed: &PosedBody, centre: Vec3, tinted: &[Part]) -> Scene {
     let stature = body.standing_height();
     let scale = stature / SEED_STATURE;
     let floor = Floor::default();
@@ -53,7 +66,11 @@ pub fn body_scene(body: &Body, posed: &PosedBody, centre: Vec3) -> Scene {
                 Primitive {
                     shape,
                     transform: p.transform.into(),
-                    color: primitive_color(p.part, shape),
+                    color: if tinted.contains(&p.part) {
+                        VIOLATION_COLOR
+                    } else {
+                        primitive_color(p.part, shape)
+                    },
                 }
             })
             .collect(),
@@ -64,6 +81,80 @@ pub fn body_scene(body: &Body, posed: &PosedBody, centre: Vec3) -> Scene {
             ..floor
         }),
         ..Scene::default()
+    }
+}
+
+/// The range of `joint` about `axis` drawn where the body stands in `pose`: the path its part
+/// sweeps from `range.min` to `range.max` (the other angles held), as beads just beyond the
+/// part's far end, and a spoke from the joint to each end. Geometry of our own making: the
+/// renderer only sees spheres and boxes.
+pub fn range_arc(
+    body: &Body,
+    pose: &Pose,
+    posed: &PosedBody,
+    joint: Joint,
+    axis: Axis,
+    range: Range,
+) -> Vec<Primitive> {
+    let part = joint.child();
+    let Some(parent) = part.parent() else {
+        return Vec::new();
+    };
+    // Just beyond the far end of the part's box (its centre lies halfway along it).
+    let Some(reach) = body
+        .part_primitives()
+        .iter()
+        .find(|p| p.part == part && p.shape == body::Shape::Box)
+        .map(|p| Vec3::from(p.centre) * 2.0)
+    else {
+        return Vec::new();
+    };
+    let stature = body.standing_height();
+    let bead = 0.012 * stature;
+    let pivot = posed.joint_position(part);
+    // The point the part reaches at `degrees`, in the body as it stands now: the swept pose is
+    // grounded anew, so it is moved back to where the parent is.
+    let reach_at = |degrees: f32| {
+        let mut swept = *pose;
+        swept.set_angle(part, axis, degrees);
+        let swept = body.pose(&swept);
+        let back = posed.joint_position(parent) - swept.joint_position(parent);
+        swept.parts[part.index()].transform_point3(reach) + back
+    };
+    let span = range.max - range.min;
+    let beads = ((span / DEGREES_PER_BEAD).ceil() as usize).max(1) + 1;
+    let mut primitives: Vec<Primitive> = (0..beads)
+        .map(|i| {
+            let degrees = range.min + span * i as f32 / (beads - 1) as f32;
+            Primitive {
+                shape: Shape::Sphere,
+                transform: Mat4::from_scale_rotation_translation(
+                    Vec3::splat(bead),
+                    Quat::IDENTITY,
+                    reach_at(degrees),
+                ),
+                color: RANGE_COLOR,
+            }
+        })
+        .collect();
+    for end in [range.min, range.max] {
+        primitives.push(spoke(pivot, reach_at(end), bead * 0.6));
+    }
+    primitives
+}
+
+/// A thin box from `from` to `to`.
+fn spoke(from: Vec3, to: Vec3, half_width: f32) -> Primitive {
+    let along = to - from;
+    let rotation = Quat::from_rotation_arc(Vec3::Y, along.normalize_or(Vec3::Y));
+    Primitive {
+        shape: Shape::Box,
+        transform: Mat4::from_scale_rotation_translation(
+            Vec3::new(half_width, along.length() / 2.0, half_width),
+            rotation,
+            (from + to) / 2.0,
+        ),
+        color: RANGE_END_COLOR,
     }
 }
 
@@ -88,7 +179,7 @@ pub fn default_camera(stature: f32, centre: Vec3) -> StereoCamera {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use body::{Body, Profile};
+    use body::Profile;
     use render::Screen;
 
     fn saturation(c: [f32; 4]) -> f32 {
@@ -139,6 +230,65 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn tinted_parts_take_the_violation_colour_and_only_they() {
+        let body = Body::new(Profile::default().size);
+        let posed = body.pose(&Pose::default());
+        let scene = tinted_body_scene(&body, &posed, Vec3::ZERO, &[Part::LLowerLeg]);
+        let tinted: Vec<Part> = body
+            .place_primitives(&posed)
+            .zip(&scene.primitives)
+            .filter(|(_, drawn)| drawn.color == VIOLATION_COLOR)
+            .map(|(placed, _)| placed.part)
+            .collect();
+        assert_eq!(
+            tinted,
+            [Part::LLowerLeg, Part::LLowerLeg],
+            "its sphere and box"
+        );
+    }
+
+    #[test]
+    fn a_range_arc_runs_from_one_bound_to_the_other_around_the_joint() {
+        let body = Body::new(Profile::default().size);
+        let pose = Pose::default();
+        let posed = body.pose(&pose);
+        let knee = Range::new(0.0, 135.0);
+        let arc = range_arc(&body, &pose, &posed, Joint::LKnee, Axis::X, knee);
+        let beads: Vec<Vec3> = arc
+            .iter()
+            .filter(|p| p.shape == Shape::Sphere)
+            .map(|p| p.transform.w_axis.truncate())
+            .collect();
+        assert_eq!(beads.len(), 24, "135° at 6° a bead, both ends");
+        assert_eq!(arc.len(), beads.len() + 2, "and a spoke to each end");
+        let pivot = posed.joint_position(Part::LLowerLeg);
+        let radius = (beads[0] - pivot).length();
+        for bead in &beads {
+            // A circle about the knee in the leg's plane (x constant).
+            assert!(((*bead - pivot).length() - radius).abs() < 1e-3 * radius);
+            assert!((bead.x - pivot.x).abs() < 1e-4);
+        }
+        // At 0° the shank hangs straight down; flexion (+x) swings it backward (−z).
+        assert!(beads[0].y < pivot.y && (beads[0].z - pivot.z).abs() < 1e-4);
+        assert!(beads[12].z < pivot.z, "{:?}", beads[12]);
+        // The arc is drawn where the body is: the foot sweep does not re-ground it.
+        let other = range_arc(
+            &body,
+            &pose,
+            &posed,
+            Joint::LHip,
+            Axis::X,
+            Range::new(-120.0, 30.0),
+        );
+        let hip = posed.joint_position(Part::LUpperLeg);
+        let first = other[0].transform.w_axis.truncate();
+        assert!(
+            first.y > hip.y,
+            "hip flexion of 120° lifts the leg above the hip: {first:?}"
+        );
     }
 
     #[test]

@@ -61,12 +61,14 @@ fn start_xvfb() -> String {
     panic!("no free X display number for Xvfb");
 }
 
-/// Starts `mannequin view ARGS…` in `dir` on the test display, validation on.
+/// Starts `mannequin view ARGS…` in `dir` on the test display, validation on, with the people
+/// library in `dir/people` (never the user's own).
 pub fn spawn_view(args: &[&str], dir: &Path) -> Child {
     Command::new(mannequin_bin())
         .arg("view")
         .args(args)
         .current_dir(dir)
+        .env("MANNEQUIN_LIBRARY", dir.join("people"))
         .env("DISPLAY", display())
         .env("MANNEQUIN_VALIDATION", "1")
         .env(

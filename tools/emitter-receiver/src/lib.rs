@@ -8,8 +8,10 @@
 const START: u8 = 0xA5;
 const CONFIG: u8 = 0x01;
 const EYE: u8 = 0x02;
+const HOLD: u8 = 0x03;
 const CONFIG_LENGTH: usize = 17;
 const EYE_LENGTH: usize = 7;
+const HOLD_LENGTH: usize = 0;
 
 /// The emitter's timing, as the driver last sent it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -39,6 +41,8 @@ pub struct Refresh {
 pub enum Frame {
     Timing(Timing),
     Refresh(Refresh),
+    /// Both shutters open, the own clock stopped, until the next refresh frame.
+    Hold,
 }
 
 /// Turns a byte stream into frames, byte by byte or in any chunks.
@@ -89,6 +93,7 @@ impl Decoder {
             let length = match (self.pending[1], self.pending[2] as usize) {
                 (CONFIG, CONFIG_LENGTH) => CONFIG_LENGTH,
                 (EYE, EYE_LENGTH) => EYE_LENGTH,
+                (HOLD, HOLD_LENGTH) => HOLD_LENGTH,
                 _ => {
                     self.skip_start();
                     continue;
@@ -122,6 +127,9 @@ fn parse(kind: u8, payload: &[u8]) -> Frame {
             payload[at + 3],
         ])
     };
+    if kind == HOLD {
+        return Frame::Hold;
+    }
     if kind == CONFIG {
         Frame::Timing(Timing {
             period_ns: word(0),
@@ -190,6 +198,12 @@ mod tests {
                 swap_eyes: true
             })]
         );
+    }
+
+    #[test]
+    fn decodes_a_hold_frame() {
+        let frames = Decoder::new().push(&with_crc(vec![0xA5, 0x03, 0x00, 0]));
+        assert_eq!(frames, [Frame::Hold]);
     }
 
     #[test]

@@ -55,6 +55,7 @@ impl Printer {
                         timing.swap_eyes
                     );
                 }
+                Frame::Hold => println!("hold shutters=open"),
                 Frame::Refresh(refresh) => {
                     let name = |right: bool| if right { "right" } else { "left" };
                     println!(

@@ -7,10 +7,11 @@ use std::sync::Arc;
 use std::thread::JoinHandle;
 use std::time::Instant;
 
+use animation::check_limits;
 use animation::{Clip, SeedWalk};
 use anyhow::Context as _;
-use body::{BodySize, Measure, PosedBody, Profile};
-use render::present::{letter, RefreshReport};
+use body::{Axis, BodySize, Joint, JointLimits, Measure, Part, PosedBody, Profile};
+use render::present::letter;
 use render::swapchain::PresentMode;
 use render::{DepthRange, Scene, Screen, StereoCamera};
 use winit::application::ApplicationHandler;
@@ -25,13 +26,14 @@ use super::command::{Command, StereoMode, Switch};
 use super::controls::Controls;
 use super::gpu::{FrameRequest, UiFrame, WindowGpu};
 use super::menu::{shortcut, Menus, Person, Shortcut, Timeline};
-use super::publish::Publisher;
+use super::publish::{Publisher, Refresh};
 use super::script::Script;
 use super::stats::{CpuTimes, FramePhases, RunFacts, ScriptError, Stats};
 use super::ViewArgs;
 use crate::motion::Motion;
 use crate::output::{write_file, Existing};
-use crate::scene::{body_scene, default_camera};
+use crate::people::{same_name, Library, Saved};
+use crate::scene::{default_camera, range_arc, tinted_body_scene};
 
 /// Below this, frame-sequential stereo flickers (60 Hz per eye is the floor).
 const MIN_STEREO_REFRESH_HZ: f64 = 100.0;
@@ -66,6 +68,11 @@ struct App {
     pending: Vec<Command>,
     screenshot_request: Option<PathBuf>,
     menus: Menus,
+    library: Library,
+    /// Keys of the clip outside the person's limits (the menu bar shows the count).
+    violations: usize,
+    /// The range `limit show` asked to draw.
+    shown_range: Option<(Joint, Axis)>,
     /// The menus as last drawn, reused until input, a command or egui asks for a new layout.
     ui: Option<UiFrame>,
     ui_dirty: bool,
@@ -106,6 +113,8 @@ impl App {
             }
             None => (None, String::new()),
         };
+        let library = args.motion.library.open()?;
+        let violations = check_limits(&motion.clip, &motion.profile.limits).len();
         let mut publisher = Publisher::default();
         let emitter = match emitter_config {
             Some(config) => {
@@ -132,7 +141,10 @@ impl App {
             screenshots: Vec::new(),
             pending: Vec::new(),
             screenshot_request: None,
-            menus: Menus::default(),
+            menus: Menus::new(library.clone()),
+            library,
+            violations,
+            shown_range: None,
             ui: None,
             ui_dirty: true,
             ui_repaint_at: None,
@@ -169,6 +181,7 @@ impl App {
                     stereo_mode: self.controls.effective_mode().name(),
                     swap_eyes: self.controls.swap_eyes,
                     profile: &self.motion.profile,
+                    limit_violations: self.violations,
                     extent: (extent.width, extent.height),
                     swapchain_recreations: w.gpu.recreations,
                     validation_enabled: w.gpu.validation_enabled(),
@@ -316,11 +329,7 @@ impl App {
             }
             self.last_pair = now;
             self.pairs_shown += 1;
-            let rate = self.motion.frames_per_second(self.controls.frames);
-            self.motion
-                .pose_into(self.controls.frame, rate, &mut self.posed);
-            self.view_centre = self.motion.view_centre(&self.posed);
-            self.scene = body_scene(&self.motion.body, &self.posed, self.view_centre);
+            self.scene = self.pose_scene();
         }
         let camera = self.camera(mode, extent);
         let rate = f64::from(self.motion.frames_per_second(self.controls.frames));
@@ -338,7 +347,10 @@ impl App {
                 windowed,
                 &mut self.menus,
                 &self.controls,
-                &self.motion.profile,
+                &Person {
+                    profile: &self.motion.profile,
+                    violations: self.violations,
+                },
                 timeline,
                 &mut self.pending,
             );
@@ -357,6 +369,10 @@ impl App {
             screenshot: self.screenshot_request.take(),
         })?;
         let presented = windowed.gpu.eye_stats().presents;
+        if let Some((image, _)) = outcome.presented {
+            self.publisher
+                .presented(image, mode == StereoMode::FrameSequential);
+        }
         for report in &outcome.reports {
             self.publisher.publish(report);
         }
@@ -383,6 +399,32 @@ impl App {
             }
         }
         Ok(())
+    }
+
+    /// The body at the current frame, its parts outside their limits tinted, and the range
+    /// the joint limits dialog (or the script) is looking at.
+    fn pose_scene(&mut self) -> Scene {
+        let limits = &self.motion.profile.limits;
+        let rate = self.motion.frames_per_second(self.controls.frames);
+        let sampled = self.motion.sample(self.controls.frame, rate);
+        let pose = sampled.clamped(limits);
+        self.motion.place(&pose, &mut self.posed);
+        self.view_centre = self.motion.view_centre(&self.posed);
+        let tinted: Vec<Part> = limits.violated_by(&sampled).map(Joint::child).collect();
+        let mut scene =
+            tinted_body_scene(&self.motion.body, &self.posed, self.view_centre, &tinted);
+        if let Some((joint, axis)) = self.menus.focused_range().or(self.shown_range) {
+            let range = limits.get(joint).range(axis);
+            scene.primitives.extend(range_arc(
+                &self.motion.body,
+                &pose,
+                &self.posed,
+                joint,
+                axis,
+                range,
+            ));
+        }
+        scene
     }
 
     fn camera(&self, mode: StereoMode, extent: render::ash::vk::Extent2D) -> StereoCamera {
@@ -481,6 +523,63 @@ impl App {
                 self.motion.profile.save(&path)?;
                 tracing::info!("body profile saved to {}", path.display());
             }
+            Command::PersonLoad(name) => {
+                let person = self.library.get(&name)?;
+                tracing::info!(
+                    "\"{}\" loaded from {}",
+                    person.profile.name,
+                    person.file.display()
+                );
+                self.set_profile(person.profile)?;
+                self.menus.person_changed(&Person {
+                    profile: &self.motion.profile,
+                    violations: self.violations,
+                });
+            }
+            Command::PersonSave(replace) => {
+                let saved = self.library.save(&self.motion.profile, replace)?;
+                let done = match saved {
+                    Saved::Created(_) => "kept in the library",
+                    Saved::Replaced(_) => "replaced in the library",
+                    Saved::Unchanged(_) => "already in the library",
+                };
+                tracing::info!(
+                    "\"{}\" {done}: {}",
+                    self.motion.profile.name,
+                    saved.file().display()
+                );
+                self.menus.library_changed();
+            }
+            Command::PersonRename { old, new } => {
+                let person = self.library.rename(&old, &new)?;
+                tracing::info!("\"{old}\" renamed \"{}\"", person.profile.name);
+                if same_name(&self.motion.profile.name, &old) {
+                    self.motion.profile.name = person.profile.name;
+                }
+                self.menus.library_changed();
+            }
+            Command::PersonDelete(name) => {
+                let trashed = self.library.delete(&name)?;
+                tracing::info!("\"{name}\" moved to {}", trashed.display());
+                self.menus.library_changed();
+            }
+            Command::Limit {
+                joint,
+                axis,
+                min,
+                max,
+            } => {
+                let mut limits = self.motion.profile.limits.clone();
+                limits.get_mut(joint).axes[axis.index()] = body::Range::new(min, max);
+                self.set_limits(limits);
+            }
+            Command::LimitClamped { joint, clamped } => {
+                let mut limits = self.motion.profile.limits.clone();
+                limits.get_mut(joint).clamped = clamped;
+                self.set_limits(limits);
+            }
+            Command::LimitsRestore => self.set_limits(JointLimits::default()),
+            Command::LimitShow(shown) => self.shown_range = shown,
             Command::DataLoad(path) => {
                 let clip = SeedWalk::load(&path)?.to_clip(&file_stem(&path));
                 self.set_clip(clip, &path);
@@ -533,7 +632,18 @@ impl App {
     fn set_profile(&mut self, profile: Profile) -> anyhow::Result<()> {
         self.motion.set_profile(profile)?;
         self.pairs_shown = self.pairs_shown.min(1);
+        self.count_violations();
         Ok(())
+    }
+
+    fn set_limits(&mut self, limits: JointLimits) {
+        self.motion.profile.limits = limits;
+        self.count_violations();
+    }
+
+    /// The menu bar's count: keys of the clip where a joint leaves the person's range.
+    fn count_violations(&mut self) {
+        self.violations = check_limits(&self.motion.clip, &self.motion.profile.limits).len();
     }
 
     fn set_clip(&mut self, clip: Clip, path: &Path) {
@@ -547,6 +657,7 @@ impl App {
     fn rewind(&mut self) {
         self.controls.frame = 0;
         self.controls.time_s = 0.0;
+        self.count_violations();
     }
 
     /// The motion's length in frames at the rate it plays (one cycle of a loop).
@@ -559,8 +670,8 @@ impl App {
         match shortcut(key, self.modifiers) {
             Some(Shortcut::Command(command)) => self.pending.push(command),
             Some(Shortcut::SizeDialog) => self.menus.open_size_dialog(&Person {
-                name: &self.motion.profile.name,
-                size: &self.motion.profile.size,
+                profile: &self.motion.profile,
+                violations: self.violations,
             }),
             None => {}
         }
@@ -617,15 +728,11 @@ fn draw_menus(
     windowed: &mut Windowed,
     menus: &mut Menus,
     controls: &Controls,
-    profile: &Profile,
+    person: &Person<'_>,
     timeline: Timeline,
     pending: &mut Vec<Command>,
 ) -> (UiFrame, Option<std::time::Duration>) {
     let input = windowed.egui.take_egui_input(&windowed.window);
-    let person = Person {
-        name: &profile.name,
-        size: &profile.size,
-    };
     let eye_order = if windowed.gpu.eye_stats().timing_source.is_observed() {
         "observed"
     } else {
@@ -633,7 +740,7 @@ fn draw_menus(
     };
     let context = windowed.egui.egui_ctx().clone();
     let output = context.run_ui(input, |ui| {
-        pending.extend(menus.show(ui, controls, &person, timeline, eye_order))
+        pending.extend(menus.show(ui, controls, person, timeline, eye_order))
     });
     windowed
         .egui
@@ -702,18 +809,23 @@ fn choose_monitor(
 /// renamed into place when the viewer closes.
 fn spawn_refresh_log(
     path: PathBuf,
-    reports: std::sync::mpsc::Receiver<RefreshReport>,
+    reports: std::sync::mpsc::Receiver<Refresh>,
 ) -> JoinHandle<anyhow::Result<()>> {
     std::thread::spawn(move || {
         let origin = Instant::now();
         let mut text = Vec::new();
-        for report in reports {
+        for Refresh {
+            report,
+            frame_sequential,
+        } in reports
+        {
             let line = serde_json::json!({
                 "refresh": report.refresh,
                 "eye": letter(report.eye).to_string(),
                 "seconds": report.at.saturating_duration_since(origin).as_secs_f64(),
                 "repeated": report.repeated,
                 "observed": report.observed,
+                "frame_sequential": frame_sequential,
             });
             writeln!(text, "{line}")?;
         }

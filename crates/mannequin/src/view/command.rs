@@ -3,6 +3,10 @@
 use std::fmt;
 use std::path::PathBuf;
 
+use body::{Axis, Joint};
+
+use crate::people::Replace;
+
 use Control as C;
 
 /// How the two eyes' images reach the screen.
@@ -91,6 +95,35 @@ pub enum Command {
     BodyName(String),
     BodyLoad(PathBuf),
     BodySave(PathBuf),
+    /// `person load NAME`: a person from the people library.
+    PersonLoad(String),
+    /// `person save` (a new person, or the same one unchanged) or `person replace` (also over
+    /// a different person of the same name: the confirmation).
+    PersonSave(Replace),
+    /// `person rename OLD -> NEW`.
+    PersonRename {
+        old: String,
+        new: String,
+    },
+    /// `person delete NAME`: into the library's trash folder.
+    PersonDelete(String),
+    /// `limit JOINT AXIS MIN MAX`: one axis's range of motion, degrees.
+    Limit {
+        joint: Joint,
+        axis: Axis,
+        min: f32,
+        max: f32,
+    },
+    /// `limit JOINT clamped on|off`: a hard bound (held when played) or a soft one (reported).
+    LimitClamped {
+        joint: Joint,
+        clamped: bool,
+    },
+    /// `limit restore`: every joint's default ranges, all soft.
+    LimitsRestore,
+    /// `limit show JOINT AXIS` / `limit show off`: draw that range on the figure (as the joint
+    /// limits dialog does while one of its fields has the keyboard).
+    LimitShow(Option<(Joint, Axis)>),
     DataLoad(PathBuf),
     ClipLoad(PathBuf),
     /// Any motion file (BVH, clip, data.txt), told by content.
@@ -126,7 +159,9 @@ pub enum ParseError {
 /// The commands a script may use, for error messages and docs/viewer.md.
 pub const USAGE: &str = "rotation on|off|toggle|faster|slower, animation on|off|toggle, frames more|fewer, \
 zoom in|out, stereo on|off|toggle, stereo mode frame-sequential|anaglyph|sbs|mono, stereo magnitude +|-, \
-stereo balance +|-, swap-eyes, size <measure> <value>, size restore, name TEXT, body load|save FILE, data load FILE, \
+stereo balance +|-, swap-eyes, size <measure> <value>, size restore, name TEXT, body load|save FILE, \
+person load NAME, person save, person replace, person rename OLD -> NEW, person delete NAME, \
+limit JOINT x|y|z MIN MAX, limit JOINT clamped on|off, limit restore, limit show JOINT x|y|z|off, data load FILE, \
 clip load FILE, motion load FILE, play, pause, step N, seek SECONDS, speed X, wait N, screenshot FILE.png, resize W H, fullscreen on|off|toggle, quit";
 
 impl Command {
@@ -137,6 +172,14 @@ impl Command {
             command: words.first().copied().unwrap_or_default().to_string(),
             expected,
             got: words[1..].join(" "),
+        };
+        let rest_name = |expected: &'static str| -> Result<String, ParseError> {
+            let rest = words.get(2..).unwrap_or_default().join(" ");
+            if rest.is_empty() {
+                Err(bad(expected))
+            } else {
+                Ok(rest)
+            }
         };
         let rest_path = |skip: usize, expected: &'static str| -> Result<PathBuf, ParseError> {
             let rest = words.get(skip..).unwrap_or_default().join(" ");
@@ -185,6 +228,65 @@ impl Command {
             ["name", ..] if words.len() > 1 => Ok(Command::BodyName(words[1..].join(" "))),
             ["body", "load", ..] => rest_path(2, "load FILE or save FILE").map(Command::BodyLoad),
             ["body", "save", ..] => rest_path(2, "load FILE or save FILE").map(Command::BodySave),
+            ["person", "load", ..] => rest_name("load NAME").map(Command::PersonLoad),
+            ["person", "save"] => Ok(Command::PersonSave(Replace::Never)),
+            ["person", "replace"] => Ok(Command::PersonSave(Replace::Confirmed)),
+            ["person", "rename", ..] => {
+                rest_name("rename OLD -> NEW").and_then(|names| match names.split_once("->") {
+                    Some((old, new)) if !old.trim().is_empty() && !new.trim().is_empty() => {
+                        Ok(Command::PersonRename {
+                            old: old.trim().to_string(),
+                            new: new.trim().to_string(),
+                        })
+                    }
+                    _ => Err(bad("rename OLD -> NEW")),
+                })
+            }
+            ["person", "delete", ..] => rest_name("delete NAME").map(Command::PersonDelete),
+            ["limit", "restore"] => Ok(Command::LimitsRestore),
+            ["limit", "show", "off"] => Ok(Command::LimitShow(None)),
+            ["limit", "show", joint, axis] => match (parse_joint(joint), parse_axis(axis)) {
+                (Some(joint), Some(axis)) => Ok(Command::LimitShow(Some((joint, axis)))),
+                _ => Err(bad("show JOINT x|y|z, or show off")),
+            },
+            ["limit", joint, "clamped", switch] => {
+                match (parse_joint(joint), parse_switch(switch)) {
+                    (Some(joint), Some(Switch::On)) => Ok(Command::LimitClamped {
+                        joint,
+                        clamped: true,
+                    }),
+                    (Some(joint), Some(Switch::Off)) => Ok(Command::LimitClamped {
+                        joint,
+                        clamped: false,
+                    }),
+                    _ => Err(bad("a joint name and clamped on|off")),
+                }
+            }
+            ["limit", joint, axis, min, max] => {
+                let degrees = |text: &str| {
+                    text.parse::<f32>()
+                        .ok()
+                        .filter(|v| v.is_finite() && (-360.0..=360.0).contains(v))
+                };
+                match (
+                    parse_joint(joint),
+                    parse_axis(axis),
+                    degrees(min),
+                    degrees(max),
+                ) {
+                    (Some(joint), Some(axis), Some(min), Some(max)) if min <= max => {
+                        Ok(Command::Limit {
+                            joint,
+                            axis,
+                            min,
+                            max,
+                        })
+                    }
+                    _ => Err(bad(
+                        "a joint name, x, y or z, and MIN <= MAX in degrees from -360 to 360",
+                    )),
+                }
+            }
             ["data", "load", ..] => rest_path(2, "load FILE").map(Command::DataLoad),
             ["clip", "load", ..] => rest_path(2, "load FILE").map(Command::ClipLoad),
             ["motion", "load", ..] => rest_path(2, "load FILE").map(Command::MotionLoad),
@@ -234,6 +336,8 @@ impl Command {
                     "size",
                     "name",
                     "body",
+                    "person",
+                    "limit",
                     "data",
                     "clip",
                     "motion",
@@ -251,6 +355,14 @@ impl Command {
             _ => Err(ParseError::Unknown(line.trim().to_string())),
         }
     }
+}
+
+fn parse_joint(word: &str) -> Option<Joint> {
+    Joint::from_name(word)
+}
+
+fn parse_axis(word: &str) -> Option<Axis> {
+    Axis::ALL.into_iter().find(|axis| axis.name() == word)
 }
 
 fn parse_switch(word: &str) -> Option<Switch> {
@@ -317,6 +429,42 @@ mod tests {
             ("speed 0.25", Command::Control(C::Speed(0.25))),
             ("pause", Command::Control(C::Animation(Switch::Off))),
             ("swap-eyes", Command::Control(C::SwapEyes)),
+            (
+                "person load José  Núñez",
+                Command::PersonLoad("José Núñez".into()),
+            ),
+            ("person save", Command::PersonSave(Replace::Never)),
+            ("person replace", Command::PersonSave(Replace::Confirmed)),
+            (
+                "person rename Ann Lee -> Ann Smith",
+                Command::PersonRename {
+                    old: "Ann Lee".into(),
+                    new: "Ann Smith".into(),
+                },
+            ),
+            ("person delete Ann", Command::PersonDelete("Ann".into())),
+            (
+                "limit l_knee x -150 0",
+                Command::Limit {
+                    joint: Joint::LKnee,
+                    axis: Axis::X,
+                    min: -150.0,
+                    max: 0.0,
+                },
+            ),
+            (
+                "limit l_knee clamped on",
+                Command::LimitClamped {
+                    joint: Joint::LKnee,
+                    clamped: true,
+                },
+            ),
+            ("limit restore", Command::LimitsRestore),
+            (
+                "limit show r_hip z",
+                Command::LimitShow(Some((Joint::RHip, Axis::Z))),
+            ),
+            ("limit show off", Command::LimitShow(None)),
             ("name Ann  Lee", Command::BodyName("Ann Lee".into())),
             ("wait 30", Command::Wait(30)),
             ("screenshot a.png", Command::Screenshot("a.png".into())),
@@ -351,6 +499,17 @@ mod tests {
             "stereo magnitude ++",
             "screenshot",
             "body load",
+            "person load",
+            "person rename Ann",
+            "person rename -> Bob",
+            "person delete",
+            "person save now",
+            "limit l_knee x 10 -10",
+            "limit l_knee x -400 0",
+            "limit knee x -10 10",
+            "limit l_knee w -10 10",
+            "limit l_knee clamped maybe",
+            "limit show l_knee",
             "zoom",
             "name",
         ] {

@@ -49,9 +49,9 @@ pub struct UiFrame {
 
 /// What a frame did.
 pub struct FrameOutcome {
-    /// The slot's eye when an image was presented; `None` when the frame was skipped
-    /// (minimised, or the swapchain was being recreated).
-    pub presented: Option<Eye>,
+    /// The image's present id (as refresh reports name it) and eye when one was presented;
+    /// `None` when the frame was skipped (minimised, or the swapchain was being recreated).
+    pub presented: Option<(u64, Eye)>,
     /// Refreshes learnt of during this frame, oldest first.
     pub reports: Vec<RefreshReport>,
     /// A screenshot written during this frame (requested by an earlier one).
@@ -333,8 +333,8 @@ impl WindowGpu {
         let queued = self.swapchain.present(self.ctx.queue(), &image, label)?;
         outcome.waited += present_started.elapsed();
         if queued {
-            self.book.presented(Instant::now(), &mut outcome.reports);
-            outcome.presented = Some(eye);
+            let image = self.book.presented(Instant::now(), &mut outcome.reports);
+            outcome.presented = Some((image, eye));
         }
         Ok(outcome)
     }

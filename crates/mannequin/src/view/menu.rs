@@ -2,22 +2,31 @@
 //! dialog (Figure 34) and the file prompts, drawn with egui. Every item produces a
 //! [`Command`]; the keyboard shortcuts shown here are handled in [`shortcut`].
 
-use body::{BodySize, Measure};
+use body::{Axis, Joint, JointLimits, Measure, Profile, Range};
 use winit::keyboard::{Key, ModifiersState, NamedKey};
 
 use super::command::{Command, Control, Step, StereoMode, Switch};
 use super::controls::{Controls, MAX_SPEED, MIN_SPEED};
+use crate::people::{same_name, Library, Replace};
 
 /// What the menus show about the person.
 pub struct Person<'a> {
-    pub name: &'a str,
-    pub size: &'a BodySize,
+    pub profile: &'a Profile,
+    /// Keys of the current clip at which a joint lies outside this person's limits.
+    pub violations: usize,
 }
 
 /// The open dialogs, kept between frames.
-#[derive(Default)]
 pub struct Menus {
+    library: Library,
+    /// The names in the library, read when a dialog opens and after each change to it.
+    people: Vec<String>,
     size_dialog: Option<SizeDialog>,
+    people_window: Option<PeopleWindow>,
+    limits_window: Option<LimitsWindow>,
+    /// The joint and axis whose field in the joint limits window has the keyboard (or is being
+    /// dragged): the figure shows that range.
+    focused: Option<(Joint, Axis)>,
     prompt: Option<FilePrompt>,
     /// The last error to show (a bad file, a bad size), until dismissed.
     pub message: Option<String>,
@@ -25,8 +34,24 @@ pub struct Menus {
 
 struct SizeDialog {
     name: String,
+    /// The person's name when the dialog opened: OK under it keeps that person's own file.
+    original: String,
     fields: Vec<(Measure, String)>,
     error: Option<String>,
+    /// OK was pressed on the name of another person in the library: replace them?
+    confirm_replace: bool,
+}
+
+/// Human › Joint limits…: every joint's range per axis and its hard/soft choice, edited live.
+struct LimitsWindow {
+    /// The values being edited; the person's whenever no field has the keyboard.
+    limits: JointLimits,
+}
+
+/// Human › People…: the library's people, one chosen to load, rename or delete.
+struct PeopleWindow {
+    chosen: Option<String>,
+    new_name: String,
 }
 
 #[derive(Clone, Copy, PartialEq, Eq)]
@@ -70,16 +95,58 @@ struct FilePrompt {
 }
 
 impl Menus {
+    pub fn new(library: Library) -> Menus {
+        Menus {
+            library,
+            people: Vec::new(),
+            size_dialog: None,
+            people_window: None,
+            limits_window: None,
+            focused: None,
+            prompt: None,
+            message: None,
+        }
+    }
+
+    /// The range the joint limits window is looking at.
+    pub fn focused_range(&self) -> Option<(Joint, Axis)> {
+        self.focused
+    }
+
     /// Opens the size dialog filled with the person's current measures.
     pub fn open_size_dialog(&mut self, person: &Person<'_>) {
+        self.people = self.library.names();
+        let profile = person.profile;
         self.size_dialog = Some(SizeDialog {
-            name: person.name.to_string(),
+            name: profile.name.to_string(),
+            original: profile.name.to_string(),
             fields: Measure::DIALOG
                 .iter()
-                .map(|&m| (m, format!("{}", person.size.get(m))))
+                .map(|&m| (m, format!("{}", profile.size.get(m))))
                 .collect(),
             error: None,
+            confirm_replace: false,
         });
+    }
+
+    /// A person was loaded: an open size dialog shows them.
+    pub fn person_changed(&mut self, person: &Person<'_>) {
+        if self.size_dialog.is_some() {
+            self.open_size_dialog(person);
+        }
+        self.library_changed();
+    }
+
+    /// The library was written to: read its names again.
+    pub fn library_changed(&mut self) {
+        self.people = self.library.names();
+        if let Some(window) = &mut self.people_window {
+            if let Some(chosen) = &window.chosen {
+                if !self.people.iter().any(|name| name == chosen) {
+                    window.chosen = None;
+                }
+            }
+        }
     }
 
     /// Draws the menu bar and any open dialog; returns the commands chosen this frame.
@@ -106,6 +173,18 @@ impl Menus {
                     if item(ui, "Restore Default Size", "Home") {
                         commands.push(Command::SizeRestore);
                     }
+                    if item(ui, "Joint limits...", "") {
+                        self.limits_window = Some(LimitsWindow {
+                            limits: person.profile.limits.clone(),
+                        });
+                    }
+                    if item(ui, "People...", "") {
+                        self.people = self.library.names();
+                        self.people_window = Some(PeopleWindow {
+                            chosen: None,
+                            new_name: String::new(),
+                        });
+                    }
                 });
                 let mode = controls.effective_mode();
                 let eyes = if mode == StereoMode::FrameSequential {
@@ -113,14 +192,20 @@ impl Menus {
                 } else {
                     String::new()
                 };
+                let violations = match person.violations {
+                    1 => "1 limit violation".to_string(),
+                    n => format!("{n} limit violations"),
+                };
                 ui.label(format!(
-                    "{} · {mode} · {} frames{eyes}",
-                    person.name, controls.frames
+                    "{} · {mode} · {} frames · {violations}{eyes}",
+                    person.profile.name, controls.frames
                 ));
             });
         });
         let ctx = ui.ctx().clone();
         self.size_window(&ctx, &mut commands);
+        self.people_window(&ctx, &mut commands);
+        self.limits_window(&ctx, &person.profile.limits, &mut commands);
         self.prompt_window(&ctx, &mut commands);
         if let Some(message) = self.message.clone() {
             let mut open = true;
@@ -219,6 +304,7 @@ impl Menus {
         let Some(dialog) = &mut self.size_dialog else {
             return;
         };
+        let people = &self.people;
         let mut close = false;
         egui::Window::new("Size")
             .collapsible(false)
@@ -228,8 +314,20 @@ impl Menus {
                     .num_columns(2)
                     .show(ui, |ui| {
                         ui.label("Name");
-                        ui.text_edit_singleline(&mut dialog.name);
+                        if ui.text_edit_singleline(&mut dialog.name).changed() {
+                            dialog.confirm_replace = false;
+                        }
                         ui.end_row();
+                        if let Some(known) = dialog.other_person(people) {
+                            ui.label("");
+                            if ui
+                                .button(format!("Load \"{known}\" from the library"))
+                                .clicked()
+                            {
+                                commands.push(Command::PersonLoad(known.to_string()));
+                            }
+                            ui.end_row();
+                        }
                         for (measure, text) in &mut dialog.fields {
                             ui.label(measure.name());
                             ui.text_edit_singleline(text);
@@ -239,11 +337,42 @@ impl Menus {
                 if let Some(error) = &dialog.error {
                     ui.colored_label(egui::Color32::LIGHT_RED, error);
                 }
+                if dialog.confirm_replace {
+                    ui.colored_label(
+                        egui::Color32::YELLOW,
+                        format!(
+                            "\"{}\" is another person in the library: replace their file?",
+                            dialog.name.trim()
+                        ),
+                    );
+                }
                 ui.horizontal(|ui| {
-                    if ui.button("OK").clicked() {
+                    let ok = if dialog.confirm_replace {
+                        "Replace"
+                    } else {
+                        "OK"
+                    };
+                    if ui.button(ok).clicked() {
                         match dialog.commands() {
+                            Ok(_)
+                                if dialog.other_person(people).is_some()
+                                    && !dialog.confirm_replace =>
+                            {
+                                dialog.confirm_replace = true;
+                            }
                             Ok(chosen) => {
                                 commands.extend(chosen);
+                                // OK keeps the person in the library: under a new name a new
+                                // file, under their own or a confirmed name the one they have.
+                                commands.push(Command::PersonSave(
+                                    if dialog.other_person(people).is_some()
+                                        || people.iter().any(|n| same_name(n, &dialog.original))
+                                    {
+                                        Replace::Confirmed
+                                    } else {
+                                        Replace::Never
+                                    },
+                                ));
                                 close = true;
                             }
                             Err(error) => dialog.error = Some(error),
@@ -256,6 +385,145 @@ impl Menus {
             });
         if close {
             self.size_dialog = None;
+        }
+    }
+
+    fn limits_window(
+        &mut self,
+        ctx: &egui::Context,
+        limits: &JointLimits,
+        commands: &mut Vec<Command>,
+    ) {
+        let Some(window) = &mut self.limits_window else {
+            self.focused = None;
+            return;
+        };
+        if self.focused.is_none() {
+            window.limits = limits.clone();
+        }
+        let mut focused = None;
+        let mut open = true;
+        egui::Window::new("Joint limits")
+            .collapsible(false)
+            .open(&mut open)
+            .show(ctx, |ui| {
+                ui.label("Degrees. Hard: held inside the range when played; soft: reported.");
+                egui::ScrollArea::vertical()
+                    .max_height(420.0)
+                    .show(ui, |ui| {
+                        egui::Grid::new("limit fields")
+                            .num_columns(5)
+                            .striped(true)
+                            .show(ui, |ui| {
+                                for heading in ["joint", "axis", "min", "max", "hard"] {
+                                    ui.strong(heading);
+                                }
+                                ui.end_row();
+                                for joint in Joint::ALL {
+                                    let limit = window.limits.get_mut(joint);
+                                    for axis in Axis::ALL {
+                                        ui.label(if axis == Axis::X { joint.name() } else { "" });
+                                        ui.label(axis.name());
+                                        let range = &mut limit.axes[axis.index()];
+                                        if range_fields(ui, range) {
+                                            focused = Some((joint, axis));
+                                        }
+                                        if *range != limits.get(joint).range(axis) {
+                                            commands.push(Command::Limit {
+                                                joint,
+                                                axis,
+                                                min: range.min,
+                                                max: range.max,
+                                            });
+                                        }
+                                        if axis == Axis::X {
+                                            if ui.checkbox(&mut limit.clamped, "").changed() {
+                                                commands.push(Command::LimitClamped {
+                                                    joint,
+                                                    clamped: limit.clamped,
+                                                });
+                                            }
+                                        } else {
+                                            ui.label("");
+                                        }
+                                        ui.end_row();
+                                    }
+                                }
+                            });
+                    });
+                ui.horizontal(|ui| {
+                    if ui.button("Restore defaults").clicked() {
+                        commands.push(Command::LimitsRestore);
+                    }
+                    if ui.button("Save with the person").clicked() {
+                        commands.push(Command::PersonSave(Replace::Confirmed));
+                    }
+                });
+            });
+        self.focused = focused;
+        if !open {
+            self.limits_window = None;
+            self.focused = None;
+        }
+    }
+
+    fn people_window(&mut self, ctx: &egui::Context, commands: &mut Vec<Command>) {
+        let Some(window) = &mut self.people_window else {
+            return;
+        };
+        let mut open = true;
+        egui::Window::new("People")
+            .collapsible(false)
+            .open(&mut open)
+            .show(ctx, |ui| {
+                ui.label(format!("Library: {}", self.library.dir().display()));
+                if self.people.is_empty() {
+                    ui.label("Nobody yet: OK in Human › Change Size… keeps a person here.");
+                }
+                egui::ScrollArea::vertical()
+                    .max_height(240.0)
+                    .show(ui, |ui| {
+                        for name in &self.people {
+                            let chosen = window.chosen.as_ref() == Some(name);
+                            if ui.selectable_label(chosen, name).clicked() {
+                                window.chosen = Some(name.clone());
+                                window.new_name = name.clone();
+                            }
+                        }
+                    });
+                let Some(chosen) = window.chosen.clone() else {
+                    return;
+                };
+                ui.separator();
+                ui.horizontal(|ui| {
+                    if ui.button("Load").clicked() {
+                        commands.push(Command::PersonLoad(chosen.clone()));
+                    }
+                    if ui.button("Delete (to the trash)").clicked() {
+                        commands.push(Command::PersonDelete(chosen.clone()));
+                    }
+                });
+                ui.horizontal(|ui| {
+                    ui.label("New name:");
+                    ui.text_edit_singleline(&mut window.new_name);
+                    let new = window.new_name.trim();
+                    if ui
+                        .add_enabled(
+                            !new.is_empty() && new != chosen,
+                            egui::Button::new("Rename"),
+                        )
+                        .clicked()
+                    {
+                        commands.push(Command::PersonRename {
+                            old: chosen.clone(),
+                            new: new.to_string(),
+                        });
+                        window.chosen = Some(new.to_string());
+                    }
+                });
+            });
+        if !open {
+            self.people_window = None;
         }
     }
 
@@ -287,6 +555,18 @@ impl Menus {
 }
 
 impl SizeDialog {
+    /// The library's name for what is typed, when it is someone other than the person
+    /// being sized.
+    fn other_person<'a>(&self, people: &'a [String]) -> Option<&'a str> {
+        if same_name(&self.name, &self.original) {
+            return None;
+        }
+        people
+            .iter()
+            .find(|known| same_name(known, &self.name))
+            .map(String::as_str)
+    }
+
     /// The dialog's values as commands, or what is wrong with them (nothing is applied then).
     fn commands(&self) -> Result<Vec<Command>, String> {
         let name = self.name.trim();
@@ -378,6 +658,25 @@ fn stereo_menu(ui: &mut egui::Ui, controls: &Controls, commands: &mut Vec<Comman
             commands,
         );
     });
+}
+
+/// The min and max of one range, each kept within -360…360 and on its side of the other;
+/// true while either has the keyboard or is being dragged.
+fn range_fields(ui: &mut egui::Ui, range: &mut Range) -> bool {
+    let (min, max) = (range.min, range.max);
+    let low = ui.add(
+        egui::DragValue::new(&mut range.min)
+            .range(-360.0..=max)
+            .speed(1.0),
+    );
+    let high = ui.add(
+        egui::DragValue::new(&mut range.max)
+            .range(min..=360.0)
+            .speed(1.0),
+    );
+    [low, high]
+        .iter()
+        .any(|field| field.has_focus() || field.dragged())
 }
 
 /// A menu item with its shortcut; closes the menu when clicked.
@@ -522,11 +821,12 @@ mod tests {
 
     #[test]
     fn the_size_dialog_gives_every_measure_and_the_name_or_an_error() {
-        let size = BodySize::default();
-        let mut menus = Menus::default();
+        let profile = Profile::default();
+        let dir = tempfile::tempdir().unwrap();
+        let mut menus = Menus::new(Library::at(dir.path()));
         menus.open_size_dialog(&Person {
-            name: "Human Model",
-            size: &size,
+            profile: &profile,
+            violations: 0,
         });
         let dialog = menus.size_dialog.as_mut().unwrap();
         let commands = dialog.commands().unwrap();

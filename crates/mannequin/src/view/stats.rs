@@ -111,6 +111,8 @@ pub struct Stats {
     /// The person at exit: name and the measures that were set (the others follow them).
     pub body_name: String,
     pub body_measures: std::collections::BTreeMap<String, f32>,
+    /// The menu bar's count at exit: keys and axes of the clip outside the person's limits.
+    pub limit_violations: usize,
     pub width: u32,
     pub height: u32,
     pub swapchain_recreations: u64,
@@ -134,6 +136,7 @@ pub struct RunFacts<'a> {
     pub stereo_mode: &'a str,
     pub swap_eyes: bool,
     pub profile: &'a body::Profile,
+    pub limit_violations: usize,
     pub extent: (u32, u32),
     pub swapchain_recreations: u64,
     pub validation_enabled: bool,
@@ -170,6 +173,7 @@ impl Stats {
                 .set_measures()
                 .map(|(measure, value)| (measure.name().to_string(), value))
                 .collect(),
+            limit_violations: facts.limit_violations,
             width: facts.extent.0,
             height: facts.extent.1,
             swapchain_recreations: facts.swapchain_recreations,
@@ -226,6 +230,7 @@ mod tests {
                 stereo_mode: "frame-sequential",
                 swap_eyes: false,
                 profile: &body::Profile::default(),
+                limit_violations: 0,
                 extent: (640, 360),
                 swapchain_recreations: 1,
                 validation_enabled: true,

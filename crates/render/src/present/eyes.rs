@@ -71,6 +71,8 @@ pub struct RefreshReport {
     pub at: Instant,
     /// The eye whose image was on screen.
     pub eye: Eye,
+    /// That image's present id (from [`EyeBook::presented`]): tells what the image showed.
+    pub image: u64,
     /// The image of the previous refresh stayed up: its present missed this vertical blank.
     pub repeated: bool,
     /// False when the eye is assumed from counting presents.
@@ -92,6 +94,7 @@ pub struct EyeStats {
 
 #[derive(Clone, Copy, Debug)]
 struct OnScreen {
+    image: u64,
     eye: Eye,
     refresh: u64,
     at: Instant,
@@ -159,7 +162,7 @@ impl EyeBook {
         if self.source.is_observed() {
             self.pending.push_back((id, eye));
         } else {
-            self.emit(eye, at, false, false, out);
+            self.emit(id, eye, at, false, false, out);
         }
         id
     }
@@ -186,8 +189,9 @@ impl EyeBook {
                 inferred = true;
                 let refresh = self.next_refresh;
                 let estimated = before.map_or(at, |p| self.estimated_start(p, refresh));
-                self.emit(eye, estimated, false, true, out);
+                self.emit(id, eye, estimated, false, true, out);
                 self.on_screen = Some(OnScreen {
+                    image: id,
                     eye,
                     refresh,
                     at: estimated,
@@ -198,7 +202,7 @@ impl EyeBook {
                 while self.next_refresh < timed_refresh {
                     let repeat_at = self.estimated_start(previous, self.next_refresh);
                     self.repeated_refreshes += 1;
-                    self.emit(previous.eye, repeat_at, true, true, out);
+                    self.emit(previous.image, previous.eye, repeat_at, true, true, out);
                 }
             }
             if timed_refresh < self.next_refresh && !inferred {
@@ -206,8 +210,13 @@ impl EyeBook {
                 self.late_feedback += 1;
             }
             let refresh = self.next_refresh;
-            self.emit(eye, at, false, true, out);
-            self.on_screen = Some(OnScreen { eye, refresh, at });
+            self.emit(id, eye, at, false, true, out);
+            self.on_screen = Some(OnScreen {
+                image: id,
+                eye,
+                refresh,
+                at,
+            });
             return;
         }
     }
@@ -225,7 +234,7 @@ impl EyeBook {
                 return;
             }
             self.repeated_refreshes += 1;
-            self.emit(previous.eye, start, true, true, out);
+            self.emit(previous.image, previous.eye, start, true, true, out);
         }
     }
 
@@ -254,6 +263,7 @@ impl EyeBook {
 
     fn emit(
         &mut self,
+        image: u64,
         eye: Eye,
         at: Instant,
         repeated: bool,
@@ -267,6 +277,7 @@ impl EyeBook {
             refresh: self.next_refresh,
             at,
             eye,
+            image,
             repeated,
             observed,
         });
