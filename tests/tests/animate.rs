@@ -308,6 +308,33 @@ fn echo_writes_the_numbers_read_and_never_replaces_a_file() {
     let again = mannequin(&["animate", "--data", echo_arg, "--frames", "1"]);
     assert_eq!(stdout_of(&again), stdout_of(&output));
     let stderr = assert_clean_failure(&mannequin(&["animate", "--data", data, "--echo", echo_arg]));
-    assert!(stderr.contains("never replaced"), "{stderr}");
+    assert!(stderr.contains("already exists and is kept"), "{stderr}");
     assert_eq!(std::fs::read_to_string(&echo).unwrap(), echoed);
+}
+
+/// Issue 13: a clip whose frame count at the asked rate is absurd is refused by name (it used
+/// to print nothing and succeed), and so is a run of more frames than one run prints.
+#[test]
+fn absurdly_long_clips_and_runs_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let clip = dir.path().join("forever.toml");
+    std::fs::write(
+        &clip,
+        "name = \"forever\"\nrepeat = \"once\"\n[[key]]\ntime = 0.0\n[[key]]\ntime = 1e20\nl_knee = { x = 5.0 }\n",
+    )
+    .unwrap();
+    let stderr = assert_clean_failure(&mannequin(&["animate", "--clip", clip.to_str().unwrap()]));
+    assert!(
+        stderr.contains("forever.toml")
+            && stderr.contains("clip `forever`")
+            && stderr.contains("at most 1000000"),
+        "{stderr}"
+    );
+    let stderr = assert_clean_failure(&mannequin(&[
+        "animate", "--frames", "10000", "--cycles", "100000",
+    ]));
+    assert!(
+        stderr.contains("--cycles 100000") && stderr.contains("at most 1000000"),
+        "{stderr}"
+    );
 }

@@ -86,3 +86,42 @@ fn bad_ports_are_named_with_the_fix() {
         "{message}"
     );
 }
+
+/// Issue 13: an option that cannot take effect is an error, not silence; a refused value is
+/// told the whole range it may take, and only choices the command accepts are suggested.
+#[test]
+fn options_without_effect_are_refused_and_messages_offer_what_works() {
+    let port = pty();
+    let with = |extra: &[&'static str]| {
+        let mut args = vec!["--port", port.path.as_str(), "--seconds", "0.2"];
+        args.extend_from_slice(extra);
+        args
+    };
+    let phase = run(&with(&["--protocol", "bytes", "--phase-us", "100000000"]));
+    assert!(
+        phase.contains("phase offset 100000000 µs is not shorter than the refresh period"),
+        "{phase}"
+    );
+    let open = run(&with(&["--protocol", "bytes", "--open-us", "2000"]));
+    assert!(
+        open.contains("the bytes protocol has no open time"),
+        "{open}"
+    );
+    let gap = run(&with(&["--protocol", "vesa", "--dark-gap-us", "300"]));
+    assert!(gap.contains("the vesa protocol has no dark gap"), "{gap}");
+    let seconds = run(&[
+        "--port",
+        &port.path,
+        "--protocol",
+        "bytes",
+        "--seconds",
+        "1e30",
+    ]);
+    assert!(seconds.contains("at most 1000000"), "{seconds}");
+    let vsync = run(&with(&["--protocol", "bytes", "--vsync", "display"]));
+    assert!(vsync.contains("expected simulated:HZ"), "{vsync}");
+    assert!(
+        !vsync.contains("or `presenter`"),
+        "presenter is refused here: {vsync}"
+    );
+}

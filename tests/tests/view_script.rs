@@ -542,3 +542,148 @@ quit
     assert_eq!(errors.len(), 1, "{errors:?}\n{stderr}");
     assert_eq!(errors[0]["line"], 16, "{errors:?}");
 }
+
+/// Issue 13: a script line the window cannot follow (a size beyond the surface, a screenshot that
+/// cannot be written, a change of a setting that is off, an implausible size) is refused by its
+/// line number and the run goes on to the end.
+#[test]
+fn lines_that_cannot_run_are_refused_by_number_and_the_run_goes_on() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("taken.png"), b"keep").unwrap();
+    std::fs::create_dir(dir.path().join("folder")).unwrap();
+    let script = write_script(
+        dir.path(),
+        "resize 20000 100
+resize 100000 100000
+screenshot /proc/nope.png
+screenshot no/such/folder/a.png
+screenshot taken.png
+screenshot folder
+animation off
+frames more
+size torso_height 50
+body save folder
+wait 2
+screenshot fine.png
+wait 2
+",
+    );
+    let (stats, stderr) = view_ok(
+        &[
+            "--script",
+            &script,
+            "--exit-after-frames",
+            "12",
+            "--width",
+            "320",
+            "--height",
+            "240",
+        ],
+        dir.path(),
+    );
+    assert_eq!(stats["frames_presented"], 12, "{stderr}");
+    let errors = stats["script_errors"].as_array().unwrap();
+    let message = |line: u64| {
+        errors
+            .iter()
+            .find(|e| e["line"] == line)
+            .and_then(|e| e["message"].as_str())
+            .unwrap_or_else(|| panic!("no error for line {line}: {errors:?}\n{stderr}"))
+            .to_string()
+    };
+    let lines: Vec<u64> = errors.iter().map(|e| e["line"].as_u64().unwrap()).collect();
+    assert_eq!(
+        lines,
+        vec![1, 2, 3, 4, 5, 6, 8, 9, 10],
+        "{errors:?}\n{stderr}"
+    );
+    assert!(message(1).contains("resize 20000 100"), "{}", message(1));
+    assert!(message(2).contains("at most 16384"), "{}", message(2));
+    assert!(message(3).contains("/proc/nope.png"), "{}", message(3));
+    assert!(message(4).contains("does not exist"), "{}", message(4));
+    assert!(message(5).contains("already exists"), "{}", message(5));
+    assert!(message(6).contains("is a directory"), "{}", message(6));
+    assert!(message(8).contains("animation is off"), "{}", message(8));
+    assert!(
+        message(9).starts_with("torso_height = 50 is out of range") && message(9).contains("from"),
+        "{}",
+        message(9)
+    );
+    assert!(message(10).contains("is a directory"), "{}", message(10));
+    assert_eq!(
+        std::fs::read(dir.path().join("taken.png")).unwrap(),
+        b"keep"
+    );
+    assert!(
+        dir.path().join("fine.png").exists(),
+        "the run went on: {stderr}"
+    );
+    assert_eq!(stats["width"], 320, "the window kept its size");
+}
+
+/// Issue 13: window sizes follow the one rule of `render --size`, refused before any window;
+/// `--exit-after-frames 0`, and emitter options without `--emitter`, are refused too.
+#[test]
+fn impossible_windows_and_options_without_effect_are_refused_at_start() {
+    let dir = tempfile::tempdir().unwrap();
+    for (args, expected) in [
+        (
+            &["--width", "100000", "--height", "100000"][..],
+            "at most 16384",
+        ),
+        (&["--width", "20000"][..], "at most 16384"),
+        (&["--width", "0"][..], "at least 1"),
+        (&["--exit-after-frames", "0"][..], "--exit-after-frames"),
+        (&["--emitter-protocol", "bytes"][..], "--emitter"),
+        (&["--emitter-swap"][..], "--emitter"),
+    ] {
+        let output = view(args, dir.path());
+        let stderr = e2e::assert_clean_failure(&output);
+        assert!(stderr.contains(expected), "{args:?}: {stderr}");
+    }
+}
+
+/// Issue 13: the stats and refresh log are checked when the viewer starts, not lost at exit;
+/// an existing one is kept unless --overwrite.
+#[test]
+fn outputs_are_checked_before_the_window_opens() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("old.json"), b"keep").unwrap();
+    for (option, path, expected) in [
+        ("--stats", "/nonexist/s.json", "does not exist"),
+        ("--refresh-log", "/proc/log.jsonl", "cannot write"),
+        ("--stats", ".", "is a directory"),
+        ("--stats", "old.json", "already exists"),
+    ] {
+        let started = std::time::Instant::now();
+        let output = view(&[option, path, "--exit-after-frames", "1"], dir.path());
+        let stderr = e2e::assert_clean_failure(&output);
+        assert!(
+            stderr.contains(path) && stderr.contains(expected),
+            "{stderr}"
+        );
+        assert!(
+            !stderr.contains("Vulkan device ready"),
+            "refused before the window: {stderr}"
+        );
+        assert!(started.elapsed() < std::time::Duration::from_secs(20));
+    }
+    assert_eq!(std::fs::read(dir.path().join("old.json")).unwrap(), b"keep");
+    let output = view(
+        &[
+            "--stats",
+            "old.json",
+            "--overwrite",
+            "--exit-after-frames",
+            "2",
+            "--width",
+            "64",
+            "--height",
+            "64",
+        ],
+        dir.path(),
+    );
+    assert!(output.status.success(), "{}", e2e::stderr_of(&output));
+    let text = std::fs::read_to_string(dir.path().join("old.json")).unwrap();
+    assert!(text.contains("frames_presented"), "{text}");
+}

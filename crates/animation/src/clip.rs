@@ -54,7 +54,38 @@ impl std::fmt::Display for ClosureGap {
     }
 }
 
+/// Most frames one play of a clip may take. Clip times are `f32` seconds, which still tell
+/// frames apart at this count (half a day at 20 frames a second); more is a wrong file.
+pub const MAX_FRAMES_PER_PLAY: u64 = 1_000_000;
+
+/// A clip too long to be played frame by frame.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error(
+    "clip `{name}` lasts {seconds} s: {frames:.0} frames at {frames_per_second} frames a second; \
+     expected at most {MAX_FRAMES_PER_PLAY} frames a play"
+)]
+pub struct TooLong {
+    pub name: String,
+    pub seconds: f32,
+    pub frames: f64,
+    pub frames_per_second: u32,
+}
+
 impl Clip {
+    /// Refuses a clip whose play would take more than [`MAX_FRAMES_PER_PLAY`] frames.
+    pub fn check_length(&self, frames_per_second: u32) -> Result<(), TooLong> {
+        let frames = f64::from(self.duration()) * f64::from(frames_per_second);
+        if frames.round() <= MAX_FRAMES_PER_PLAY as f64 {
+            return Ok(());
+        }
+        Err(TooLong {
+            name: self.name.clone(),
+            seconds: self.duration(),
+            frames,
+            frames_per_second,
+        })
+    }
+
     pub fn start(&self) -> f32 {
         self.keys.first().map_or(0.0, |k| k.time)
     }
@@ -70,8 +101,8 @@ impl Clip {
     pub fn frame_count(&self, frames_per_second: u32, cycles: u32) -> u64 {
         let per_play = (f64::from(self.duration()) * f64::from(frames_per_second)).round() as u64;
         match self.repeat {
-            Repeat::Loop => per_play.max(1) * u64::from(cycles),
-            Repeat::Once => per_play + 1,
+            Repeat::Loop => per_play.max(1).saturating_mul(u64::from(cycles)),
+            Repeat::Once => per_play.saturating_add(1),
         }
     }
 
@@ -161,6 +192,44 @@ mod tests {
 
     fn walk() -> Clip {
         SeedWalk::builtin().to_clip("walk")
+    }
+
+    #[test]
+    fn a_clip_too_long_to_play_is_refused_by_name() {
+        let still = Pose::default();
+        let clip = Clip {
+            name: "forever".into(),
+            repeat: Repeat::Once,
+            frame_rate: None,
+            ground: Ground::Contact,
+            keys: vec![
+                Keyframe {
+                    time: 0.0,
+                    pose: still,
+                },
+                Keyframe {
+                    time: 1e20,
+                    pose: still,
+                },
+            ],
+        };
+        let error = clip.check_length(20).unwrap_err().to_string();
+        assert!(
+            error.starts_with("clip `forever` lasts 100000000000000000000 s")
+                && error.contains("at most 1000000 frames"),
+            "{error}"
+        );
+        assert_eq!(
+            clip.frame_count(20, 1),
+            u64::MAX,
+            "counted without overflow"
+        );
+        let looped = Clip {
+            repeat: Repeat::Loop,
+            ..clip
+        };
+        assert_eq!(looped.frame_count(20, 3), u64::MAX);
+        assert!(walk().check_length(200).is_ok());
     }
 
     #[test]

@@ -24,8 +24,8 @@ use toml::Spanned;
 
 #[derive(Debug, thiserror::Error)]
 pub enum ClipError {
-    #[error("{path}: cannot read: {message}")]
-    Read { path: PathBuf, message: String },
+    #[error(transparent)]
+    Input(#[from] body::InputError),
     #[error("{path}: {message}")]
     Syntax { path: PathBuf, message: String },
     #[error("{path}:{line}:{column}: {message}")]
@@ -61,11 +61,7 @@ struct ClipFile {
 
 impl Clip {
     pub fn load(path: &Path) -> Result<Clip, ClipError> {
-        let text = std::fs::read_to_string(path).map_err(|e| ClipError::Read {
-            path: path.to_path_buf(),
-            message: e.to_string(),
-        })?;
-        Clip::parse_toml(&text, path)
+        Clip::parse_toml(&body::read_text(path)?, path)
     }
 
     pub fn parse_toml(text: &str, path: &Path) -> Result<Clip, ClipError> {

@@ -7,7 +7,7 @@ pub mod clip_file;
 pub mod seed_data;
 
 pub use check::{check_limits, describe_all, LimitMode, Violation};
-pub use clip::{Clip, ClosureGap, Keyframe, Repeat};
+pub use clip::{Clip, ClosureGap, Keyframe, Repeat, TooLong, MAX_FRAMES_PER_PLAY};
 pub use clip_file::ClipError;
 pub use seed_data::{DataError, SeedWalk};
 

@@ -27,8 +27,8 @@ pub struct SeedWalk {
 
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum DataError {
-    #[error("{path}: cannot read: {message}")]
-    Read { path: PathBuf, message: String },
+    #[error(transparent)]
+    Input(#[from] body::InputError),
     #[error("{path}:{line}: expected {COLUMNS} numbers, found {found}")]
     Count {
         path: PathBuf,
@@ -60,11 +60,7 @@ impl SeedWalk {
     }
 
     pub fn load(path: &Path) -> Result<SeedWalk, DataError> {
-        let text = std::fs::read_to_string(path).map_err(|e| DataError::Read {
-            path: path.to_path_buf(),
-            message: e.to_string(),
-        })?;
-        SeedWalk::parse(&text, path)
+        SeedWalk::parse(&body::read_text(path)?, path)
     }
 
     /// Parses the text of a `data.txt`; blank lines are skipped, `path` names it in errors.

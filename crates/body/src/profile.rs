@@ -30,16 +30,8 @@ pub struct Profile {
 
 #[derive(Debug, thiserror::Error)]
 pub enum ProfileError {
-    #[error("{path}: cannot read: {source}")]
-    Read {
-        path: PathBuf,
-        source: std::io::Error,
-    },
-    #[error("{path}: cannot write: {source}")]
-    Write {
-        path: PathBuf,
-        source: std::io::Error,
-    },
+    #[error(transparent)]
+    Input(#[from] crate::source::InputError),
     #[error("{path}: {message}")]
     Syntax { path: PathBuf, message: String },
     #[error("{path}:{line}:{column}: {message}")]
@@ -51,6 +43,8 @@ pub enum ProfileError {
     },
     #[error("{path}: {message}")]
     Implausible { path: PathBuf, message: String },
+    #[error("name {name:?}: {message}")]
+    Name { name: String, message: String },
     #[error("stature must be a number of metres between 0.5 and 2.7, got {0}")]
     Stature(f32),
 }
@@ -90,6 +84,10 @@ impl Profile {
         if !(stature.is_finite() && (0.5..=2.7).contains(&stature)) {
             return Err(ProfileError::Stature(stature));
         }
+        check_name(name).map_err(|message| ProfileError::Name {
+            name: name.to_string(),
+            message,
+        })?;
         use drillis_contini as dc;
         let h = stature;
         let up_arm_joint = 0.025 * h;
@@ -174,11 +172,7 @@ impl Profile {
     }
 
     pub fn load(path: &Path) -> Result<Profile, ProfileError> {
-        let text = std::fs::read_to_string(path).map_err(|source| ProfileError::Read {
-            path: path.to_path_buf(),
-            source,
-        })?;
-        Profile::parse(&text, path)
+        Profile::parse(&crate::source::read_text(path)?, path)
     }
 
     /// Parses profile TOML; `path` names the source in errors.
@@ -260,35 +254,10 @@ impl Profile {
         Ok(profile)
     }
 
-    /// Proportions a person can have: every measure within a factor of the torso height.
+    /// A name ([`check_name`]) and plausible proportions ([`BodySize::check_plausible`]).
     pub fn check_plausible(&self) -> Result<(), String> {
-        if self.name.trim().is_empty() || self.name.chars().count() > 100 {
-            return Err("the name must have 1 to 100 characters".into());
-        }
-        let torso = self.size.get(Measure::TorsoHeight);
-        for measure in Measure::ALL {
-            let value = self.size.get(measure);
-            if !(value >= torso / 40.0 && value <= torso * 4.0) {
-                return Err(format!(
-                    "{measure} = {value} is implausible next to torso_height = {torso}: expected between {} and {}",
-                    torso / 40.0,
-                    torso * 4.0
-                ));
-            }
-        }
-        // The new joints split a segment: each part must keep some of it.
-        for (part, whole) in [
-            (Measure::ChestHeight, Measure::TorsoHeight),
-            (Measure::ToeLength, Measure::Foot),
-        ] {
-            let (part_value, whole_value) = (self.size.get(part), self.size.get(whole));
-            if part_value >= whole_value {
-                return Err(format!(
-                    "{part} = {part_value} must be less than {whole} = {whole_value}"
-                ));
-            }
-        }
-        Ok(())
+        check_name(&self.name).map_err(|message| format!("name {:?}: {message}", self.name))?;
+        self.size.check_plausible()
     }
 
     pub fn to_toml(&self) -> String {
@@ -313,38 +282,6 @@ impl Profile {
         }
         out
     }
-
-    /// Writes the profile to a new file at `path`: whole (a temporary file beside it, then linked
-    /// into place) and never over an existing file, which is an error and stays as it was.
-    pub fn save(&self, path: &Path) -> Result<(), ProfileError> {
-        let write_error = |source| ProfileError::Write {
-            path: path.to_path_buf(),
-            source,
-        };
-        let dir = path
-            .parent()
-            .filter(|d| !d.as_os_str().is_empty())
-            .unwrap_or(Path::new("."));
-        let file_name = path.file_name().ok_or_else(|| {
-            write_error(std::io::Error::new(
-                std::io::ErrorKind::InvalidInput,
-                "not a file name",
-            ))
-        })?;
-        let temp = dir.join(format!(
-            ".{}.tmp{}",
-            file_name.to_string_lossy(),
-            std::process::id()
-        ));
-        if let Err(error) = std::fs::write(&temp, self.to_toml()) {
-            let _ = std::fs::remove_file(&temp);
-            return Err(write_error(error));
-        }
-        // A hard link fails if `path` exists, where a rename would replace it.
-        let linked = std::fs::hard_link(&temp, path);
-        let _ = std::fs::remove_file(&temp);
-        linked.map_err(write_error)
-    }
 }
 
 #[derive(Deserialize)]
@@ -364,6 +301,23 @@ struct LimitFile {
     y: Option<Spanned<[f32; 2]>>,
     z: Option<Spanned<[f32; 2]>>,
     clamped: Option<bool>,
+}
+
+/// Most characters a person's name may have.
+pub const MAX_NAME_CHARS: usize = 100;
+
+/// A name is what a person is called: some visible text, not too long for a menu bar.
+pub fn check_name(name: &str) -> Result<(), String> {
+    if name.trim().is_empty() {
+        return Err("expected a name, not blank".into());
+    }
+    let count = name.chars().count();
+    if count > MAX_NAME_CHARS {
+        return Err(format!(
+            "{count} characters; expected at most {MAX_NAME_CHARS}"
+        ));
+    }
+    Ok(())
 }
 
 fn settable_measures() -> Vec<Measure> {
@@ -395,28 +349,10 @@ mod tests {
     }
 
     #[test]
-    fn save_writes_atomically_and_reloads() {
-        let dir = tempfile::tempdir().unwrap();
-        let path = dir.path().join("me.toml");
+    fn clamped_limits_round_trip_through_toml() {
         let mut profile = Profile::from_stature(1.6, "Sam").unwrap();
         profile.limits.get_mut(Joint::LKnee).clamped = true;
-        profile.save(&path).unwrap();
-        assert_eq!(Profile::load(&path).unwrap(), profile);
-        let error = Profile::default().save(&path).unwrap_err().to_string();
-        assert!(
-            error.contains("me.toml") && error.contains("exists"),
-            "{error}"
-        );
-        assert_eq!(
-            Profile::load(&path).unwrap(),
-            profile,
-            "the first profile is kept"
-        );
-        assert_eq!(
-            std::fs::read_dir(dir.path()).unwrap().count(),
-            1,
-            "no temporary file left"
-        );
+        assert_eq!(parse(&profile.to_toml()).unwrap(), profile);
     }
 
     #[test]
@@ -466,6 +402,28 @@ mod tests {
         for line in text.lines().filter(|l| l.contains(" = 0.")) {
             let decimals = line.rsplit('.').next().unwrap_or_default();
             assert!(decimals.len() <= 4, "more than 0.1 mm: {line}");
+        }
+    }
+
+    #[test]
+    fn every_profile_from_stature_is_one_the_checker_accepts() {
+        let long = "n".repeat(MAX_NAME_CHARS);
+        for name in ["Alex", " x ", "quote \" and \\ and\nnewline", long.as_str()] {
+            for step in 0..=22 {
+                let stature = 0.5 + 0.1 * step as f32;
+                let profile = Profile::from_stature(stature.min(2.7), name).unwrap();
+                assert_eq!(
+                    parse(&profile.to_toml()).unwrap(),
+                    profile,
+                    "{stature} {name}"
+                );
+            }
+        }
+        let too_long = "n".repeat(MAX_NAME_CHARS + 1);
+        for name in ["", "   ", too_long.as_str()] {
+            let error = Profile::from_stature(1.8, name).unwrap_err().to_string();
+            assert!(error.starts_with("name \""), "{error}");
+            assert!(error.contains("expected"), "{error}");
         }
     }
 

@@ -232,6 +232,13 @@ pub struct BodySize {
     set: [bool; MEASURE_COUNT],
 }
 
+/// `value` to three significant digits, rounded toward the inside of a range by `round`.
+fn rounded(value: f32, round: fn(f32) -> f32) -> String {
+    let decimals = (2 - value.abs().log10().floor() as i32).max(0);
+    let scale = 10f32.powi(decimals);
+    format!("{:.*}", decimals as usize, round(value * scale) / scale)
+}
+
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum SizeError {
     #[error("{0} is always derived from the other leg measures and cannot be set")]
@@ -295,6 +302,82 @@ impl BodySize {
         Ok(())
     }
 
+    /// Proportions a person can have: every measure within a factor of the torso height.
+    pub fn check_plausible(&self) -> Result<(), String> {
+        let torso = self.get(Measure::TorsoHeight);
+        for measure in Measure::ALL {
+            let value = self.get(measure);
+            if !(value >= torso / 40.0 && value <= torso * 4.0) {
+                return Err(format!(
+                    "{measure} = {value} is implausible next to torso_height = {torso}: expected between {} and {}",
+                    torso / 40.0,
+                    torso * 4.0
+                ));
+            }
+        }
+        // The new joints split a segment: each part must keep some of it.
+        for (part, whole) in [
+            (Measure::ChestHeight, Measure::TorsoHeight),
+            (Measure::ToeLength, Measure::Foot),
+        ] {
+            let (part_value, whole_value) = (self.get(part), self.get(whole));
+            if part_value >= whole_value {
+                return Err(format!(
+                    "{part} = {part_value} must be less than {whole} = {whole_value}"
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// This size with `measure` set to `value`, if the result is plausible; otherwise an error
+    /// naming `measure` and the range it may take with the other measures as they are (the
+    /// measures derived from it follow it, and may be what goes out of bounds).
+    pub fn with_value(&self, measure: Measure, value: f32) -> Result<BodySize, String> {
+        let mut changed = self.clone();
+        changed.set(measure, value).map_err(|e| e.to_string())?;
+        let Err(problem) = changed.check_plausible() else {
+            return Ok(changed);
+        };
+        Err(match self.plausible_range(measure) {
+            Some((low, high)) => format!(
+                "{measure} = {value} is out of range: with the other measures as they are it \
+                 may be from {} to {}",
+                rounded(low, f32::ceil),
+                rounded(high, f32::floor)
+            ),
+            None => problem,
+        })
+    }
+
+    /// The values `measure` may take with the others as they are, if its current one is
+    /// plausible: the plausible values form one interval around it, whose ends are found by
+    /// bisection (in ratios, since the bounds are factors).
+    pub fn plausible_range(&self, measure: Measure) -> Option<(f32, f32)> {
+        self.check_plausible().ok()?;
+        let current = self.get(measure).ln();
+        let plausible = |log: f32| {
+            let mut size = self.clone();
+            size.set(measure, log.exp()).is_ok() && size.check_plausible().is_ok()
+        };
+        let edge = |mut inside: f32, mut outside: f32| {
+            if plausible(outside) {
+                return outside;
+            }
+            for _ in 0..48 {
+                let middle = 0.5 * (inside + outside);
+                if plausible(middle) {
+                    inside = middle;
+                } else {
+                    outside = middle;
+                }
+            }
+            inside
+        };
+        let (far_low, far_high) = (1e-6_f32.ln(), 1e6_f32.ln());
+        Some((edge(current, far_low).exp(), edge(current, far_high).exp()))
+    }
+
     /// Lets a measure follow its rule again. The dialog's measures keep their value.
     pub fn unset(&mut self, measure: Measure) {
         if !Measure::DIALOG.contains(&measure) {
@@ -325,6 +408,31 @@ impl BodySize {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_change_out_of_range_names_the_changed_measure_and_its_range() {
+        let size = BodySize::default();
+        let error = size.with_value(M::TorsoHeight, 50.0).unwrap_err();
+        assert!(
+            error.starts_with("torso_height = 50 is out of range:") && error.contains("from 0."),
+            "{error}"
+        );
+        let (low, high) = size.plausible_range(M::TorsoHeight).unwrap();
+        assert!(low < 0.8 && 0.8 < high, "{low} {high}");
+        for (value, plausible) in [
+            (low * 1.001, true),
+            (high * 0.999, true),
+            (low * 0.99, false),
+            (high * 1.01, false),
+        ] {
+            assert_eq!(
+                size.with_value(M::TorsoHeight, value).is_ok(),
+                plausible,
+                "{value}"
+            );
+        }
+        assert_eq!(size.with_value(M::Foot, 0.3).unwrap().get(M::Foot), 0.3);
+    }
 
     #[test]
     fn defaults_follow_the_seed() {

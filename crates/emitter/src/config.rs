@@ -72,17 +72,42 @@ impl Config {
         if self.timing.open_time == Some(Duration::ZERO) {
             return invalid("open time 0: the shutters would never open".into());
         }
+        // A setting the protocol cannot act on is refused, not ignored.
+        if matches!(self.protocol, Protocol::Vesa(_) | Protocol::Bytes(_)) {
+            let unused = [
+                ("open time", self.timing.open_time.is_some()),
+                ("dark gap", !self.timing.dark_gap.is_zero()),
+            ];
+            if let Some((what, _)) = unused.iter().find(|(_, given)| *given) {
+                return invalid(format!(
+                    "the {} protocol has no {what}: {}",
+                    self.protocol.name(),
+                    match self.protocol {
+                        Protocol::Bytes(_) => "the emitter times its shutters itself",
+                        _ => "its one line has no level with both shutters closed",
+                    }
+                ));
+            }
+        }
+        // The longest refresh there is: the slowest rate accepted.
+        let mut period = Duration::from_secs(1);
         if let VsyncSource::Simulated { hz } = self.vsync {
             if !(hz.is_finite() && (1.0..=1000.0).contains(&hz)) {
                 return invalid(format!(
                     "simulated refresh rate {hz} Hz: expected 1 to 1000 Hz"
                 ));
             }
-            let period = Duration::from_secs_f64(1.0 / hz);
-            if self.timing.dark_gap >= period {
+            period = Duration::from_secs_f64(1.0 / hz);
+        }
+        for (what, value) in [
+            ("phase offset", Some(self.timing.phase_offset)),
+            ("open time", self.timing.open_time),
+            ("dark gap", Some(self.timing.dark_gap)),
+        ] {
+            if let Some(value) = value.filter(|v| *v >= period) {
                 return invalid(format!(
-                    "dark gap {} µs is not shorter than the refresh period {} µs",
-                    self.timing.dark_gap.as_micros(),
+                    "{what} {} µs is not shorter than the refresh period {} µs",
+                    value.as_micros(),
                     period.as_micros()
                 ));
             }
@@ -439,5 +464,32 @@ mod tests {
             .contains("dark gap"));
         config.timing.dark_gap = Duration::ZERO;
         assert!(config.validate().is_ok());
+        config.timing.phase_offset = Duration::from_secs(100);
+        let error = config.validate().unwrap_err().to_string();
+        assert!(
+            error.contains(
+                "phase offset 100000000 µs is not shorter than the refresh period 8333 µs"
+            ),
+            "{error}"
+        );
+        config.vsync = VsyncSource::Presenter;
+        assert!(config.validate().is_err(), "no refresh lasts 100 s");
+        config.timing.phase_offset = Duration::ZERO;
+        config.timing.open_time = Some(Duration::from_micros(500));
+        assert!(config.validate().is_ok());
+        config.protocol = Protocol::Bytes(BytesProtocol::default());
+        let error = config.validate().unwrap_err().to_string();
+        assert!(
+            error.contains("the bytes protocol has no open time"),
+            "{error}"
+        );
+        config.protocol = Protocol::Vesa(VesaProtocol::default());
+        config.timing.open_time = None;
+        config.timing.dark_gap = Duration::from_micros(300);
+        let error = config.validate().unwrap_err().to_string();
+        assert!(
+            error.contains("the vesa protocol has no dark gap"),
+            "{error}"
+        );
     }
 }

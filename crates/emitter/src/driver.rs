@@ -264,10 +264,10 @@ fn open_link(
     let mut link = connector.connect()?;
     output
         .setup(&mut *link)
-        .map_err(|source| EmitterError::NoModemLines {
+        .map_err(|error| EmitterError::NoModemLines {
             path: connector.path().to_path_buf(),
             protocol: output.protocol_name(),
-            source,
+            error,
         })?;
     Ok(link)
 }

@@ -31,14 +31,15 @@ pub enum EmitterError {
 
     #[error(
         "serial port {} cannot set the modem-control lines (DTR/RTS) the {protocol} protocol \
-         drives: {source}; pseudo-terminals never can, use a real serial port or the bytes or \
+         drives: {error}; pseudo-terminals never can, use a real serial port or the bytes or \
          framed protocol",
         path.display()
     )]
     NoModemLines {
         path: PathBuf,
         protocol: &'static str,
-        source: io::Error,
+        // Said in the message, so not also a `source` (a chain would say it twice).
+        error: io::Error,
     },
 
     #[error("could not open serial port {}: {message}", path.display())]

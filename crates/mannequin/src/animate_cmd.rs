@@ -1,7 +1,9 @@
 //! `mannequin animate`: every frame's pose as JSON Lines on stdout.
 
 use crate::motion::{Motion, MotionArgs};
-use anyhow::Context as _;
+use crate::output::{check_target, write_file, Existing};
+use animation::MAX_FRAMES_PER_PLAY;
+use anyhow::{bail, Context as _};
 use body::{Axis, Joint, Part, PosedBody};
 use serde::ser::{Serialize, SerializeMap, Serializer};
 use std::io::Write;
@@ -14,7 +16,7 @@ pub struct AnimateArgs {
     #[arg(long, default_value_t = 20, value_parser = clap::value_parser!(u32).range(1..=10_000))]
     pub frames: u32,
     /// Also write the numbers read from `--data` back to FILE in the same layout (the seed's
-    /// `test.txt` echo). An existing FILE is never replaced.
+    /// `test.txt` echo). An existing FILE is an error and is kept.
     #[arg(long, value_name = "FILE", requires = "data")]
     pub echo: Option<std::path::PathBuf>,
     /// How many times to play a looping clip.
@@ -23,16 +25,28 @@ pub struct AnimateArgs {
 }
 
 pub fn run(args: AnimateArgs) -> anyhow::Result<()> {
-    let motion = Motion::load(&args.motion, args.frames)?;
-    if let (Some(echo), Some(data)) = (&args.echo, &args.motion.data) {
-        write_echo(data, echo)?;
+    if let Some(echo) = &args.echo {
+        check_target(echo, Existing::Keep).context("--echo")?;
     }
+    let motion = Motion::load(&args.motion, args.frames)?;
     // A capture plays once at its own rate: one line per captured frame.
     let rate = motion.frames_per_second(args.frames);
     let frame_count = match motion.clip.frame_rate {
         Some(_) => motion.clip.frame_count(rate, 1),
         None => motion.clip.frame_count(rate, args.cycles),
     };
+    if frame_count > MAX_FRAMES_PER_PLAY {
+        bail!(
+            "--frames {} --cycles {}: {frame_count} frames; one run prints at most \
+             {MAX_FRAMES_PER_PLAY}",
+            args.frames,
+            args.cycles
+        );
+    }
+    if let (Some(echo), Some(data)) = (&args.echo, &args.motion.data) {
+        let text = animation::SeedWalk::load(data)?.to_text();
+        write_file(echo, text.as_bytes(), Existing::Keep).context("--echo")?;
+    }
     let stdout = std::io::stdout();
     let mut out = std::io::BufWriter::new(stdout.lock());
     let mut posed = PosedBody::default();
@@ -127,20 +141,4 @@ impl Serialize for Joints<'_> {
         }
         map.end()
     }
-}
-
-fn write_echo(data: &std::path::Path, echo: &std::path::Path) -> anyhow::Result<()> {
-    let text = animation::SeedWalk::load(data)?.to_text();
-    let mut file = std::fs::OpenOptions::new()
-        .write(true)
-        .create_new(true)
-        .open(echo)
-        .with_context(|| {
-            format!(
-                "{}: cannot create the echo file (it is never replaced)",
-                echo.display()
-            )
-        })?;
-    file.write_all(text.as_bytes())
-        .with_context(|| format!("{}: cannot write", echo.display()))
 }

@@ -92,19 +92,35 @@ pub struct RunArgs {
     no_realtime: bool,
 }
 
+/// The longest `--seconds` (11.6 days): a run of any length is "until interrupted".
+const MAX_SECONDS: f64 = 1e6;
+
 fn parse_simulated(text: &str) -> Result<f64, String> {
+    // Only the simulated source exists here, so only it is offered in the messages.
+    let expected = || {
+        format!(
+            "`{text}`: expected simulated:HZ, HZ from 1 to 1000 (`emitter run` has no \
+             presenter; the viewer drives an emitter with --emitter)"
+        )
+    };
+    if !text.starts_with("simulated:") {
+        return Err(expected());
+    }
     match text.parse::<VsyncSource>()? {
         VsyncSource::Simulated { hz } => Ok(hz),
-        VsyncSource::Presenter => Err(
-            "`emitter run` has no presenter; use simulated:HZ (the viewer takes --emitter)".into(),
-        ),
+        VsyncSource::Presenter => Err(expected()),
     }
 }
 
 fn parse_seconds(text: &str) -> Result<f64, String> {
     match text.parse::<f64>() {
-        Ok(seconds) if seconds.is_finite() && seconds > 0.0 && seconds <= 1e6 => Ok(seconds),
-        _ => Err(format!("`{text}`: expected a number of seconds above 0")),
+        Ok(seconds) if seconds.is_finite() && seconds > 0.0 && seconds <= MAX_SECONDS => {
+            Ok(seconds)
+        }
+        _ => Err(format!(
+            "`{text}`: expected a number of seconds above 0 and at most {MAX_SECONDS} \
+             (leave --seconds out to run until interrupted)"
+        )),
     }
 }
 

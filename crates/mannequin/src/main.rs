@@ -4,6 +4,7 @@ mod animate_cmd;
 mod body_cmd;
 mod convert_cmd;
 mod emitter_cmd;
+mod image_size;
 mod motion;
 mod output;
 mod people;

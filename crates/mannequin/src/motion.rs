@@ -93,6 +93,7 @@ impl Motion {
         };
         let body = Body::new(profile.size.clone());
         let (clip, source) = load_clip(args, &body)?;
+        check_length(&clip, &source, clip.frame_rate.unwrap_or(frames_per_second))?;
         report_problems(
             &clip,
             &profile,
@@ -125,8 +126,12 @@ impl Motion {
     }
 
     /// Any motion file, told by content; a capture is retargeted onto the current body.
-    pub fn load_file(&mut self, path: &Path) -> anyhow::Result<()> {
-        self.set_clip(load_motion(path, None, &self.body)?);
+    /// Keyframes must be playable at `frames_per_second`.
+    pub fn load_file(&mut self, path: &Path, frames_per_second: u32) -> anyhow::Result<()> {
+        let clip = load_motion(path, None, &self.body)?;
+        let rate = clip.frame_rate.unwrap_or(frames_per_second);
+        check_length(&clip, &path.display().to_string(), rate)?;
+        self.set_clip(clip);
         self.file = Some((path.to_path_buf(), None));
         Ok(())
     }
@@ -223,8 +228,7 @@ pub fn load_clip(args: &MotionArgs, body: &Body) -> anyhow::Result<(Clip, String
 
 /// Any motion file, by content; a capture is retargeted onto `body`.
 pub fn load_motion(path: &Path, map: Option<&Path>, body: &Body) -> anyhow::Result<Clip> {
-    let text = std::fs::read_to_string(path)
-        .with_context(|| format!("{}: cannot read the motion", path.display()))?;
+    let text = body::read_text(path)?;
     Ok(match motion_kind(path, &text)? {
         MotionKind::SeedData => SeedWalk::parse(&text, path)?.to_clip(&file_stem(path)),
         MotionKind::Clip => Clip::parse_toml(&text, path)?,
@@ -272,6 +276,12 @@ fn fixed_view_centre(clip: &Clip, stature: f32) -> Option<Vec3> {
         let middle = (low + high) / 2.0;
         Vec3::new(middle.x, 0.0, middle.z)
     })
+}
+
+/// A clip of more frames than can be played is refused, naming its source.
+pub fn check_length(clip: &Clip, source: &str, frames_per_second: u32) -> anyhow::Result<()> {
+    clip.check_length(frames_per_second)
+        .map_err(|too_long| anyhow::anyhow!("{source}: {too_long}"))
 }
 
 fn file_stem(path: &Path) -> String {

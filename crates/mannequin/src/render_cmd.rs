@@ -7,20 +7,18 @@ use std::str::FromStr;
 use anyhow::{bail, Context as _};
 use body::PosedBody;
 use render::{
-    Context, ContextOptions, OffscreenOptions, OffscreenRenderer, Output, RgbaImage, Screen,
-    StereoCamera,
+    Context, ContextOptions, OffscreenOptions, OffscreenRenderer, Output, Screen, StereoCamera,
 };
 
 use crate::motion::{Motion, MotionArgs};
-use crate::output::{encode_png, write_file, Existing};
+use crate::output::{check_free, check_target, encode_png, Existing, Written};
 use crate::scene::{body_scene, default_camera};
 
 /// Frames per key interval (per clip second), the seed's FRAMES default.
 const FRAMES_PER_KEY: u32 = 20;
-/// Largest image side and pixel count accepted: beyond them a render is a mistake, not a
-/// picture (the device may allow even less).
-const MAX_SIDE: u32 = 16384;
-const MAX_PIXELS: u64 = 64 << 20;
+/// Most frames one run renders (an hour and a half at 20 frames a second): a longer range is
+/// a slip of the keyboard, and each of its files is checked before the first is rendered.
+const MAX_FRAMES_PER_RUN: u64 = 100_000;
 
 #[derive(clap::Args)]
 pub struct RenderArgs {
@@ -115,22 +113,8 @@ impl FromStr for Size {
             (Ok(width), Ok(height)) => (width, height),
             _ => return Err(expected()),
         };
-        if width == 0 || height == 0 {
-            return Err(format!(
-                "`{text}`: width and height must be at least 1 pixel"
-            ));
-        }
-        if width > MAX_SIDE || height > MAX_SIDE {
-            return Err(format!(
-                "`{text}`: each side must be at most {MAX_SIDE} pixels"
-            ));
-        }
-        if u64::from(width) * u64::from(height) > MAX_PIXELS {
-            return Err(format!(
-                "`{text}`: at most {} megapixels per image",
-                MAX_PIXELS >> 20
-            ));
-        }
+        crate::image_size::check(width, height)
+            .map_err(|problem| format!("`{text}`: {problem}"))?;
         Ok(Size { width, height })
     }
 }
@@ -155,9 +139,10 @@ impl FromStr for FrameRange {
             }
         };
         let (start, end) = match (start.trim().parse::<u64>(), end.trim().parse::<u64>()) {
-            (Ok(start), Ok(end)) => (start, end + u64::from(inclusive)),
+            (Ok(start), Ok(end)) => (start, end.checked_add(u64::from(inclusive))),
             _ => return Err(expected()),
         };
+        let end = end.ok_or_else(|| format!("`{text}`: the last frame is {}", u64::MAX - 1))?;
         if end <= start {
             return Err(format!("`{text}`: the range holds no frame"));
         }
@@ -171,6 +156,8 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
     let output = args.stereo.output();
     let stature = motion.body.standing_height();
     let camera = camera(&args, stature)?;
+    let existing = Existing::replaced_if(args.overwrite);
+    let plan = Plan::new(&args, existing)?;
     let ctx = Context::new(&ContextOptions {
         device: args.device.clone(),
         ..ContextOptions::default()
@@ -185,25 +172,21 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
         },
     )
     .with_context(|| format!("--size {}x{}", args.size.width, args.size.height))?;
-    // Output paths last: a refused size or camera leaves no folder behind.
-    let jobs = plan(&args)?;
     if output != Output::Mono {
-        warn_if_uncomfortable(&motion, &camera, &args, jobs.first().map_or(0, |j| j.frame));
+        warn_if_uncomfortable(&motion, &camera, &args, plan.frames.start);
     }
-    let existing = if args.overwrite {
-        Existing::Replace
-    } else {
-        Existing::Keep
-    };
-    let progress = progress_bar(jobs.len() as u64);
+    // Every file of this run, removed again (with a folder it made) if the run fails.
+    let mut written = plan.start_writing()?;
+    let progress = progress_bar(plan.frames.end - plan.frames.start);
     let mut posed = PosedBody::default();
-    for job in &jobs {
-        motion.pose_into(job.frame, rate, &mut posed);
+    for frame in plan.frames.clone() {
+        motion.pose_into(frame, rate, &mut posed);
         let centre = motion.view_centre(&posed);
         let camera = StereoCamera { centre, ..camera };
         let images = renderer.render(&body_scene(&motion.body, &posed, centre), &camera)?;
-        for (image, path) in images.iter().zip(&job.paths) {
-            write_png(path, image, existing)?;
+        for (image, path) in images.iter().zip(plan.paths(frame)) {
+            let bytes = encode_png(image.width, image.height, &image.pixels)?;
+            written.write(&path, &bytes, existing)?;
         }
         progress.inc(1);
     }
@@ -213,82 +196,118 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
     if errors > 0 {
         bail!("the Vulkan validation layer reported {errors} error(s), logged above");
     }
+    written.keep();
     Ok(())
 }
 
-/// One frame and the files it becomes.
-struct Job {
-    frame: u64,
-    paths: Vec<PathBuf>,
+/// The frames to render and where each goes, every target checked before anything is made.
+struct Plan {
+    frames: std::ops::Range<u64>,
+    /// `--out` for one frame, the folder for a sequence.
+    out: PathBuf,
+    /// The sequence's folder is made when writing starts.
+    make_folder: bool,
+    sequence: bool,
+    pair: bool,
+    digits: usize,
 }
 
-/// The frames to render and their output paths, checked before any rendering.
-fn plan(args: &RenderArgs) -> anyhow::Result<Vec<Job>> {
-    let pair = args.stereo == StereoMode::Pair;
-    match args.frames {
-        None => {
-            let out = &args.out;
-            if out.is_dir() {
-                bail!(
-                    "--out {}: is a folder; give a PNG file name (or use --frames)",
-                    out.display()
-                );
+impl Plan {
+    fn new(args: &RenderArgs, existing: Existing) -> anyhow::Result<Plan> {
+        let (frames, out, make_folder, sequence) = match args.frames {
+            None => {
+                let frame = args.frame.unwrap_or(0);
+                let end = frame.checked_add(1).with_context(|| {
+                    format!("--frame {frame}: the last frame is {}", u64::MAX - 1)
+                })?;
+                (frame..end, png_path(&args.out)?, false, false)
             }
-            check_folder(parent_of(out), out)?;
-            Ok(vec![Job {
-                frame: args.frame.unwrap_or(0),
-                paths: eye_paths(out, pair),
-            }])
-        }
-        Some(range) => {
-            let folder = &args.out;
-            if folder.exists() && !folder.is_dir() {
-                bail!(
-                    "--out {}: --frames writes into a folder, and this is a file",
-                    folder.display()
-                );
+            Some(range) => {
+                let count = range.end - range.start;
+                if count > MAX_FRAMES_PER_RUN {
+                    bail!(
+                        "--frames {}..{}: {count} frames; one run renders at most \
+                         {MAX_FRAMES_PER_RUN} (split the range)",
+                        range.start,
+                        range.end
+                    );
+                }
+                let folder = &args.out;
+                let make_folder = match std::fs::metadata(folder) {
+                    Ok(metadata) if metadata.is_dir() => false,
+                    Ok(_) => bail!(
+                        "--out {}: --frames writes into a folder, and this is a file",
+                        folder.display()
+                    ),
+                    // The folder's own folder must take it.
+                    Err(_) => {
+                        check_target(folder, Existing::Keep)?;
+                        true
+                    }
+                };
+                (range.start..range.end, folder.clone(), make_folder, true)
             }
-            std::fs::create_dir_all(folder)
-                .with_context(|| format!("--out {}: cannot create the folder", folder.display()))?;
-            check_folder(folder, folder)?;
-            let digits = range.end.saturating_sub(1).to_string().len().max(4);
-            Ok((range.start..range.end)
-                .map(|frame| Job {
-                    frame,
-                    paths: eye_paths(&folder.join(format!("frame-{frame:0digits$}.png")), pair),
-                })
-                .collect())
+        };
+        let plan = Plan {
+            digits: frames.end.saturating_sub(1).to_string().len().max(4),
+            frames,
+            out,
+            make_folder,
+            sequence,
+            pair: args.stereo == StereoMode::Pair,
+        };
+        if !plan.make_folder {
+            for (index, frame) in plan.frames.clone().enumerate() {
+                for path in plan.paths(frame) {
+                    // The folder is tried once; then only whether each name is free.
+                    if index == 0 {
+                        check_target(&path, existing)?;
+                    } else {
+                        check_free(&path, existing)?;
+                    }
+                }
+            }
         }
+        Ok(plan)
+    }
+
+    /// The files one frame becomes.
+    fn paths(&self, frame: u64) -> Vec<PathBuf> {
+        let path = if self.sequence {
+            let digits = self.digits;
+            self.out.join(format!("frame-{frame:0digits$}.png"))
+        } else {
+            self.out.clone()
+        };
+        eye_paths(&path, self.pair)
+    }
+
+    fn start_writing(&self) -> anyhow::Result<Written> {
+        let mut written = Written::default();
+        if self.make_folder {
+            written.make_folder(&self.out)?;
+        }
+        Ok(written)
     }
 }
 
-fn parent_of(path: &Path) -> &Path {
-    match path.parent() {
-        Some(parent) if !parent.as_os_str().is_empty() => parent,
-        _ => Path::new("."),
-    }
-}
-
-/// Fails early when files cannot be created in `folder`, by creating (and removing) one.
-fn check_folder(folder: &Path, named: &Path) -> anyhow::Result<()> {
-    if !folder.is_dir() {
+/// `--out` for one image: a `.png` name, given or added.
+fn png_path(out: &Path) -> anyhow::Result<PathBuf> {
+    if out.is_dir() {
         bail!(
-            "--out {}: folder {} does not exist",
-            named.display(),
-            folder.display()
+            "--out {}: is a directory; give a PNG file name (or use --frames)",
+            out.display()
         );
     }
-    tempfile::Builder::new()
-        .prefix(".mannequin-check")
-        .tempfile_in(folder)
-        .with_context(|| {
-            format!(
-                "--out {}: cannot write in {}",
-                named.display(),
-                folder.display()
-            )
-        })?;
-    Ok(())
+    match out.extension() {
+        None => Ok(out.with_extension("png")),
+        Some(extension) if extension.eq_ignore_ascii_case("png") => Ok(out.to_path_buf()),
+        Some(extension) => bail!(
+            "--out {}: render writes PNG only, not .{}; expected a name ending in .png",
+            out.display(),
+            extension.to_string_lossy()
+        ),
+    }
 }
 
 /// `PATH`, or for a pair `PATH` with `-left` and `-right` before the extension.
@@ -377,11 +396,6 @@ fn progress_bar(frames: u64) -> indicatif::ProgressBar {
     }
 }
 
-fn write_png(path: &Path, image: &RgbaImage, existing: Existing) -> anyhow::Result<()> {
-    let bytes = encode_png(image.width, image.height, &image.pixels)?;
-    write_file(path, &bytes, existing)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -418,9 +432,30 @@ mod tests {
             "3..=7".parse::<FrameRange>(),
             Ok(FrameRange { start: 3, end: 8 })
         );
-        for bad in ["7..3", "3..3", "3", "a..b", "..4"] {
+        for bad in [
+            "7..3",
+            "3..3",
+            "3",
+            "a..b",
+            "..4",
+            "0..=18446744073709551615",
+        ] {
             assert!(bad.parse::<FrameRange>().is_err(), "{bad}");
         }
+    }
+
+    #[test]
+    fn an_image_name_ends_in_png_or_gets_it() {
+        assert_eq!(png_path(Path::new("pp")).unwrap(), PathBuf::from("pp.png"));
+        assert_eq!(
+            png_path(Path::new("a/b.PNG")).unwrap(),
+            PathBuf::from("a/b.PNG")
+        );
+        let error = png_path(Path::new("x.jpg")).unwrap_err().to_string();
+        assert!(
+            error.contains("not .jpg") && error.contains(".png"),
+            "{error}"
+        );
     }
 
     #[test]

@@ -189,6 +189,43 @@ mod tests {
     }
 
     #[test]
+    fn docs_stereo_gives_the_programs_figures_for_the_default_body() {
+        let doc = include_str!("../../../docs/stereo.md");
+        let stature = Body::new(Profile::default().size).standing_height();
+        let camera = default_camera(stature, glam::Vec3::ZERO);
+        let row = |field: &str| {
+            doc.lines()
+                .find(|line| line.contains(&format!("`{field}`")))
+                .unwrap_or_else(|| panic!("docs/stereo.md has a row for {field}"))
+        };
+        let last_column = |field: &str| {
+            row(field)
+                .trim_end_matches('|')
+                .rsplit('|')
+                .next()
+                .map(str::trim)
+                .unwrap_or_default()
+                .to_string()
+        };
+        assert!(
+            doc.contains(&format!("{stature:.3} units tall")),
+            "stature {stature:.3}"
+        );
+        for (field, value) in [
+            ("camera_distance", camera.camera_distance),
+            ("height", camera.height),
+            ("eye_separation", camera.eye_separation),
+            ("zero_parallax_z", camera.zero_parallax_z),
+        ] {
+            let written: f32 = last_column(field).parse().unwrap_or(f32::NAN);
+            assert!(
+                (written - value).abs() < 5e-4,
+                "{field}: the page says {written}, the program {value}"
+            );
+        }
+    }
+
+    #[test]
     fn every_part_is_coloured_and_the_sides_differ() {
         for part in Part::ALL {
             for s in [Shape::Box, Shape::Sphere] {

@@ -19,8 +19,8 @@ pub struct JointMap {
 
 #[derive(Debug, thiserror::Error)]
 pub enum MapError {
-    #[error("{path}: cannot read: {message}")]
-    Read { path: PathBuf, message: String },
+    #[error(transparent)]
+    Input(#[from] body::InputError),
     #[error("{path}: {message}")]
     Syntax { path: PathBuf, message: String },
     #[error("{path}:{line}:{column}: {message}")]
@@ -195,10 +195,7 @@ impl JointMap {
 
     /// A user's map file: `"their joint" = "our joint"` lines (our joints by name, or `base`).
     pub fn load(path: &Path, skeleton: &Skeleton) -> Result<JointMap, MapError> {
-        let text = std::fs::read_to_string(path).map_err(|e| MapError::Read {
-            path: path.to_path_buf(),
-            message: e.to_string(),
-        })?;
+        let text = body::read_text(path)?;
         JointMap::parse(&text, path, &names_and_parents(skeleton).0)
     }
 

@@ -475,10 +475,10 @@ impl DeviceParts {
             buffer_device_address: false,
             allocation_sizes: Default::default(),
         })
-        .map_err(|source| {
+        .map_err(|error| {
             cleanup(RenderError::Allocation {
                 what: "the allocator",
-                source,
+                error,
             })
         })?;
         let pool_info = vk::CommandPoolCreateInfo::default()
@@ -541,12 +541,8 @@ fn choose_device(
             .map(|n| n.to_string_lossy().into_owned())
             .unwrap_or_else(|_| format!("device {index}"));
         names.push(format!("{index}: {name}"));
-        if let Some(wanted) = wanted {
-            let by_index = wanted.parse::<usize>().ok() == Some(index);
-            let by_name = name.to_lowercase().contains(&wanted.to_lowercase());
-            if !by_index && !by_name {
-                continue;
-            }
+        if wanted.is_some_and(|wanted| !index_or_name_matches(wanted, index, &name)) {
+            continue;
         }
         match examine(instance, device, name.clone(), options) {
             Ok(candidate) => suitable.push(candidate),
@@ -575,6 +571,16 @@ fn choose_device(
         .ok_or_else(|| RenderError::NoSuitableDevice {
             report: report.join("\n"),
         })
+}
+
+/// Whether `wanted` (a user's choice of device, display or monitor) means this one: a whole
+/// number selects by index only (so `5` never matches a name that merely contains a 5), anything
+/// else by part of the name, ignoring case.
+pub fn index_or_name_matches(wanted: &str, index: usize, name: &str) -> bool {
+    match wanted.trim().parse::<usize>() {
+        Ok(wanted_index) => wanted_index == index,
+        Err(_) => name.to_lowercase().contains(&wanted.trim().to_lowercase()),
+    }
 }
 
 /// Why a device cannot be used, or what it offers.
@@ -699,4 +705,19 @@ fn create_device(
     let device = unsafe { instance.create_device(candidate.physical_device, &info, None) }
         .vk("vkCreateDevice")?;
     Ok((device, enabled))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_number_selects_by_index_only_and_a_word_by_name() {
+        let llvmpipe = "llvmpipe (LLVM 15.0.6, 256 bits)";
+        assert!(!index_or_name_matches("5", 0, llvmpipe), "5 is an index");
+        assert!(index_or_name_matches("0", 0, llvmpipe));
+        assert!(index_or_name_matches(" 1 ", 1, "other"));
+        assert!(index_or_name_matches("LLVMpipe", 0, llvmpipe));
+        assert!(!index_or_name_matches("radv", 0, llvmpipe));
+    }
 }

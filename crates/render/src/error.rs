@@ -50,10 +50,11 @@ pub enum RenderError {
     #[error("a built-in shader is not valid SPIR-V ({0}); rebuild mannequin")]
     BadShader(String),
 
-    #[error("GPU memory allocation for {what} failed: {source}")]
+    // Said in the message, so not also a `source` (a chain would say it twice).
+    #[error("GPU memory allocation for {what} failed: {error}")]
     Allocation {
         what: &'static str,
-        source: gpu_allocator::AllocationError,
+        error: gpu_allocator::AllocationError,
     },
 
     #[error("image size {width}x{height} is not possible: {reason}")]

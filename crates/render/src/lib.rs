@@ -49,7 +49,9 @@ mod target;
 
 pub use ash;
 pub use compose::{Composition, CompositionSource, Compositor, Destination};
-pub use context::{Context, ContextOptions, DeviceInfo, DEVICE_ENV, VALIDATION_ENV};
+pub use context::{
+    index_or_name_matches, Context, ContextOptions, DeviceInfo, DEVICE_ENV, VALIDATION_ENV,
+};
 pub use error::{RenderError, Result};
 pub use offscreen::{OffscreenOptions, OffscreenRenderer, Output, RgbaImage, OUTPUT_FORMAT};
 pub use primitive::{Floor, Primitive, Scene, Shape};

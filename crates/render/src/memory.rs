@@ -44,7 +44,7 @@ impl Buffer {
                 linear: true,
                 allocation_scheme: AllocationScheme::GpuAllocatorManaged,
             })
-            .map_err(|source| RenderError::Allocation { what, source })?;
+            .map_err(|error| RenderError::Allocation { what, error })?;
         // SAFETY: the memory is unbound and large enough per the requirements.
         unsafe { device.bind_buffer_memory(buffer, allocation.memory(), allocation.offset()) }
             .vk("vkBindBufferMemory")?;
@@ -141,7 +141,7 @@ impl Image {
                 linear: false,
                 allocation_scheme: AllocationScheme::GpuAllocatorManaged,
             })
-            .map_err(|source| RenderError::Allocation { what, source })?;
+            .map_err(|error| RenderError::Allocation { what, error })?;
         // SAFETY: the memory is unbound and large enough per the requirements.
         unsafe { device.bind_image_memory(image, allocation.memory(), allocation.offset()) }
             .vk("vkBindImageMemory")?;

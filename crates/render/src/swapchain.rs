@@ -209,6 +209,20 @@ impl Swapchain {
         .map_err(vulkan("vkGetPhysicalDeviceSurfacePresentModesKHR"))
     }
 
+    /// The largest image the surface can present now.
+    pub fn max_extent(&self) -> Result<vk::Extent2D, SwapchainError> {
+        // SAFETY: valid physical device and surface.
+        let caps = unsafe {
+            self.surface_loader
+                .get_physical_device_surface_capabilities(
+                    self.handles.physical_device,
+                    self.surface,
+                )
+        }
+        .map_err(vulkan("vkGetPhysicalDeviceSurfaceCapabilitiesKHR"))?;
+        Ok(caps.max_image_extent)
+    }
+
     /// Asks for a new size (the window was resized); takes effect at the next acquire.
     pub fn resize(&mut self, extent: vk::Extent2D) {
         if extent != self.extent {

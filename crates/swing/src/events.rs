@@ -157,12 +157,7 @@ impl Events {
     /// Events read from a TOML file of `name = frame` lines: every event named, frames in swing
     /// order and within the motion's `frames`.
     pub fn load(path: &Path, frames: usize) -> Result<Events, SwingError> {
-        let text = std::fs::read_to_string(path).map_err(|e| SwingError::EventsFile {
-            file: path.to_path_buf(),
-            line: 0,
-            column: 0,
-            message: format!("cannot read: {e}"),
-        })?;
+        let text = body::read_text(path)?;
         Events::parse(&text, path, frames)
     }
 

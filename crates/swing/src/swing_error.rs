@@ -10,6 +10,8 @@ pub enum SwingError {
     NoFrameRate,
     #[error("not a golf swing: {0}")]
     NotASwing(String),
+    #[error(transparent)]
+    Input(#[from] body::InputError),
     #[error("{file}:{line}:{column}: {message}")]
     EventsFile {
         file: PathBuf,

@@ -31,7 +31,7 @@ use super::script::Script;
 use super::stats::{CpuTimes, FramePhases, RunFacts, ScriptError, Stats};
 use super::ViewArgs;
 use crate::motion::Motion;
-use crate::output::{write_file, Existing};
+use crate::output::{check_target, write_file, Existing};
 use crate::people::{same_name, Library, Saved};
 use crate::scene::{default_camera, range_arc, tinted_body_scene};
 
@@ -67,6 +67,10 @@ struct App {
     /// Commands from the menus and keys, run at the start of the next frame.
     pending: Vec<Command>,
     screenshot_request: Option<PathBuf>,
+    /// The script line of the screenshot being taken (`None`: the menus or a key asked).
+    screenshot_line: Option<usize>,
+    /// The script line being run, while it runs.
+    running_line: Option<usize>,
     menus: Menus,
     library: Library,
     /// Keys of the clip outside the person's limits (the menu bar shows the count).
@@ -86,7 +90,8 @@ struct App {
     /// When the last stereo pair was posed: a capture plays by the clock.
     last_pair: Instant,
     publisher: Publisher,
-    refresh_log: Option<JoinHandle<anyhow::Result<()>>>,
+    /// The refresh log's lines, gathered on a thread of their own.
+    refresh_log: Option<JoinHandle<anyhow::Result<Vec<u8>>>>,
     emitter: Option<emitter::Driver>,
     windowed: Option<Windowed>,
     started: Instant,
@@ -96,6 +101,10 @@ struct App {
 
 impl App {
     fn new(args: ViewArgs) -> anyhow::Result<App> {
+        // Outputs first: a run whose figures cannot be written is refused before it starts.
+        for path in [&args.stats, &args.refresh_log].into_iter().flatten() {
+            check_target(path, args.existing())?;
+        }
         let motion = Motion::load(&args.motion, args.frames)?;
         let emitter_config = args.emitter.config()?;
         let mode = args.stereo.unwrap_or(if emitter_config.is_some() {
@@ -107,8 +116,7 @@ impl App {
         controls.frames = args.frames;
         let (script, script_name) = match &args.script {
             Some(path) => {
-                let text = std::fs::read_to_string(path)
-                    .with_context(|| format!("reading the script {}", path.display()))?;
+                let text = body::read_text(path)?;
                 (Some(Script::parse(&text)), path.display().to_string())
             }
             None => (None, String::new()),
@@ -130,7 +138,7 @@ impl App {
         let refresh_log = args
             .refresh_log
             .clone()
-            .map(|path| spawn_refresh_log(path, publisher.subscribe()));
+            .map(|_| spawn_refresh_log(publisher.subscribe()));
         Ok(App {
             args,
             motion,
@@ -145,6 +153,8 @@ impl App {
             library,
             violations,
             shown_range: None,
+            screenshot_line: None,
+            running_line: None,
             ui: None,
             ui_dirty: true,
             ui_repaint_at: None,
@@ -197,21 +207,25 @@ impl App {
         // The GPU state and the window go before the listeners are told to stop.
         self.windowed = None;
         drop(std::mem::take(&mut self.publisher));
-        if let Some(log) = self.refresh_log.take() {
-            match log.join() {
-                Ok(result) => result?,
-                Err(_) => anyhow::bail!("the refresh log thread panicked"),
-            }
-        }
+        let log = match self.refresh_log.take().map(JoinHandle::join) {
+            Some(Ok(log)) => Some(log?),
+            Some(Err(_)) => anyhow::bail!("the refresh log thread panicked"),
+            None => None,
+        };
         if let Some(driver) = self.emitter.take() {
             let report = driver.stop().context("stopping the emitter")?;
             tracing::info!("emitter: {report}");
         }
-        if let (Some(stats), Some(path)) = (&stats, &self.args.stats) {
-            stats.write(path)?;
-        }
+        // A failed run writes no figures: they would describe a run that did not happen.
         if let Some(error) = self.error {
             return Err(error);
+        }
+        if let (Some(log), Some(path)) = (log, &self.args.refresh_log) {
+            write_file(path, &log, self.args.existing())
+                .with_context(|| format!("the refresh log {}", path.display()))?;
+        }
+        if let (Some(stats), Some(path)) = (&stats, &self.args.stats) {
+            stats.write(path, self.args.existing())?;
         }
         if let Some(stats) = stats {
             tracing::info!(
@@ -454,7 +468,10 @@ impl App {
         for line in due {
             match line.command {
                 Ok(command) => {
-                    if let Err(error) = self.execute(command, event_loop) {
+                    self.running_line = Some(line.number);
+                    let result = self.execute(command, event_loop);
+                    self.running_line = None;
+                    if let Err(error) = result {
                         self.script_error(line.number, format!("{error:#}"));
                     }
                 }
@@ -483,17 +500,22 @@ impl App {
                 tracing::info!("screenshot written to {}", path.display());
                 self.screenshots.push(path.display().to_string());
             }
-            Err(error) => {
-                tracing::warn!("screenshot failed: {error:#}");
-                self.menus.message = Some(format!("screenshot failed: {error:#}"));
-            }
+            Err(error) => match self.screenshot_line.take() {
+                Some(line) => self.script_error(line, format!("screenshot failed: {error:#}")),
+                None => {
+                    tracing::warn!("screenshot failed: {error:#}");
+                    self.menus.message = Some(format!("screenshot failed: {error:#}"));
+                }
+            },
         }
     }
 
     /// Runs one command; an error says what was wrong and changes nothing.
     fn execute(&mut self, command: Command, event_loop: &ActiveEventLoop) -> anyhow::Result<()> {
         match command {
-            Command::Control(control) => self.controls.apply(control),
+            Command::Control(control) => {
+                self.controls.apply(control).map_err(anyhow::Error::msg)?
+            }
             Command::Size { measure, value } => {
                 let measure = Measure::from_name(&measure).with_context(|| {
                     let names: Vec<&str> = Measure::ALL.iter().map(|m| m.name()).collect();
@@ -503,8 +525,10 @@ impl App {
                     )
                 })?;
                 let mut profile = self.motion.profile.clone();
-                profile.size.set(measure, value)?;
-                profile.check_plausible().map_err(anyhow::Error::msg)?;
+                profile.size = profile
+                    .size
+                    .with_value(measure, value)
+                    .map_err(anyhow::Error::msg)?;
                 self.set_profile(profile)?;
             }
             Command::SizeRestore => {
@@ -520,7 +544,8 @@ impl App {
             }
             Command::BodyLoad(path) => self.set_profile(Profile::load(&path)?)?,
             Command::BodySave(path) => {
-                self.motion.profile.save(&path)?;
+                let text = self.motion.profile.to_toml();
+                write_file(&path, text.as_bytes(), Existing::Keep)?;
                 tracing::info!("body profile saved to {}", path.display());
             }
             Command::PersonLoad(name) => {
@@ -582,14 +607,14 @@ impl App {
             Command::LimitShow(shown) => self.shown_range = shown,
             Command::DataLoad(path) => {
                 let clip = SeedWalk::load(&path)?.to_clip(&file_stem(&path));
-                self.set_clip(clip, &path);
+                self.set_clip(clip, &path)?;
             }
             Command::ClipLoad(path) => {
                 let clip = Clip::load(&path)?;
-                self.set_clip(clip, &path);
+                self.set_clip(clip, &path)?;
             }
             Command::MotionLoad(path) => {
-                self.motion.load_file(&path)?;
+                self.motion.load_file(&path, self.controls.frames)?;
                 self.rewind();
             }
             Command::StepFrames(frames) => {
@@ -601,9 +626,18 @@ impl App {
                 self.controls.seek(seconds, self.cycle_frames(), rate);
             }
             Command::Wait(_) => {}
-            Command::Screenshot(path) => self.screenshot_request = Some(path),
+            Command::Screenshot(path) => {
+                // Refused now, by the line or menu that asked, rather than a frame later.
+                check_target(&path, Existing::Keep)?;
+                self.screenshot_request = Some(path);
+                self.screenshot_line = self.running_line;
+            }
             Command::Resize { width, height } => {
                 let windowed = self.windowed.as_mut().context("no window to resize")?;
+                windowed
+                    .gpu
+                    .check_size(width, height)
+                    .with_context(|| format!("resize {width} {height}"))?;
                 let size = PhysicalSize::new(width, height);
                 if let Some(size) = windowed.window.request_inner_size(size) {
                     windowed.gpu.resize(size.width, size.height);
@@ -646,12 +680,15 @@ impl App {
         self.violations = check_limits(&self.motion.clip, &self.motion.profile.limits).len();
     }
 
-    fn set_clip(&mut self, clip: Clip, path: &Path) {
+    fn set_clip(&mut self, clip: Clip, path: &Path) -> anyhow::Result<()> {
+        let rate = clip.frame_rate.unwrap_or(self.controls.frames);
+        crate::motion::check_length(&clip, &path.display().to_string(), rate)?;
         if let Some(gap) = clip.closure_gap() {
             tracing::warn!("{}: {gap}", path.display());
         }
         self.motion.set_clip(clip);
         self.rewind();
+        Ok(())
     }
 
     fn rewind(&mut self) {
@@ -785,14 +822,10 @@ fn choose_monitor(
     let Some(wanted) = wanted else {
         return Ok(monitors.first().cloned());
     };
-    let by_index = wanted.parse::<usize>().ok().and_then(|i| monitors.get(i));
-    let by_name = || {
-        monitors.iter().find(|m| {
-            m.name()
-                .is_some_and(|n| n.to_lowercase().contains(&wanted.to_lowercase()))
-        })
-    };
-    match by_index.or_else(by_name) {
+    let chosen = monitors.iter().enumerate().find(|(index, monitor)| {
+        render::index_or_name_matches(wanted, *index, &monitor.name().unwrap_or_default())
+    });
+    match chosen.map(|(_, monitor)| monitor) {
         Some(monitor) => Ok(Some(monitor.clone())),
         None => {
             let names: Vec<String> = monitors
@@ -805,12 +838,11 @@ fn choose_monitor(
     }
 }
 
-/// Writes each refresh report as a JSON line, on a thread of its own, into a temporary file
-/// renamed into place when the viewer closes.
+/// Gathers each refresh report as a JSON line, on a thread of its own, until the viewer
+/// closes (the file is written then, with the stats).
 fn spawn_refresh_log(
-    path: PathBuf,
     reports: std::sync::mpsc::Receiver<Refresh>,
-) -> JoinHandle<anyhow::Result<()>> {
+) -> JoinHandle<anyhow::Result<Vec<u8>>> {
     std::thread::spawn(move || {
         let origin = Instant::now();
         let mut text = Vec::new();
@@ -829,8 +861,7 @@ fn spawn_refresh_log(
             });
             writeln!(text, "{line}")?;
         }
-        write_file(&path, &text, Existing::Replace)
-            .with_context(|| format!("the refresh log {}", path.display()))
+        Ok(text)
     })
 }
 

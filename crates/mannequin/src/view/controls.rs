@@ -92,7 +92,28 @@ impl Controls {
         }
     }
 
-    pub fn apply(&mut self, control: Control) {
+    /// Why `control` cannot act now, if it cannot: the settings of something switched off,
+    /// which the menus grey out. Keys and script lines meet the same rule as the menus.
+    pub fn refusal(&self, control: Control) -> Option<&'static str> {
+        match control {
+            Control::Frames(_) if !self.animation_on => {
+                Some("the animation is off: frames change only while it runs (animation on)")
+            }
+            Control::RotationSpeed(_) if !self.rotation_on => {
+                Some("rotation is off: its speed changes only while it turns (rotation on)")
+            }
+            Control::Magnitude(_) | Control::Balance(_) | Control::SwapEyes if !self.stereo_on => {
+                Some("stereo is off: its settings change only while it is on (stereo on)")
+            }
+            _ => None,
+        }
+    }
+
+    /// Applies a control, or says why it cannot act now (nothing changes then).
+    pub fn apply(&mut self, control: Control) -> Result<(), &'static str> {
+        if let Some(refusal) = self.refusal(control) {
+            return Err(refusal);
+        }
         match control {
             Control::Rotation(switch) => set(&mut self.rotation_on, switch),
             Control::RotationSpeed(step) => {
@@ -145,6 +166,7 @@ impl Controls {
             Control::SwapEyes => self.swap_eyes = !self.swap_eyes,
             Control::Speed(speed) => self.speed = speed.clamp(MIN_SPEED, MAX_SPEED),
         }
+        Ok(())
     }
 
     /// Advances a capture by `elapsed_s` of wall-clock time (times the speed, while playing),
@@ -255,10 +277,10 @@ mod tests {
     #[test]
     fn frames_change_in_steps_of_two_within_bounds() {
         let mut c = controls();
-        c.apply(Control::Frames(Step::Up));
+        c.apply(Control::Frames(Step::Up)).unwrap();
         assert_eq!(c.frames, 22);
         for _ in 0..20 {
-            c.apply(Control::Frames(Step::Down));
+            c.apply(Control::Frames(Step::Down)).unwrap();
         }
         assert_eq!(c.frames, MIN_FRAMES);
         assert_eq!(c.frames % 2, 0);
@@ -271,7 +293,7 @@ mod tests {
             c.advance(160);
         }
         assert_eq!(c.frame, 40);
-        c.apply(Control::Frames(Step::Up));
+        c.apply(Control::Frames(Step::Up)).unwrap();
         assert_eq!(
             c.frame, 44,
             "a quarter of the cycle at 22 frames per interval"
@@ -285,39 +307,66 @@ mod tests {
     #[test]
     fn animation_and_rotation_switch_and_change_speed() {
         let mut c = controls();
-        c.apply(Control::Animation(Switch::Off));
-        c.apply(Control::Rotation(Switch::On));
-        c.apply(Control::RotationSpeed(Step::Up));
+        c.apply(Control::Animation(Switch::Off)).unwrap();
+        c.apply(Control::Rotation(Switch::On)).unwrap();
+        c.apply(Control::RotationSpeed(Step::Up)).unwrap();
         c.advance(160);
         assert_eq!(c.frame, 0);
         assert!((c.rotation_degrees - 1.5).abs() < 1e-6);
-        c.apply(Control::Rotation(Switch::Toggle));
-        c.advance(160);
-        assert!((c.rotation_degrees - 1.5).abs() < 1e-6);
         for _ in 0..50 {
-            c.apply(Control::RotationSpeed(Step::Down));
+            c.apply(Control::RotationSpeed(Step::Down)).unwrap();
         }
         assert_eq!(c.rotation_speed, MIN_ROTATION);
+        let turned = c.rotation_degrees;
+        c.apply(Control::Rotation(Switch::Toggle)).unwrap();
+        c.advance(160);
+        assert_eq!(c.rotation_degrees, turned, "rotation off stops the turn");
+    }
+
+    #[test]
+    fn what_the_menus_grey_out_keys_and_scripts_cannot_change() {
+        let mut c = controls();
+        c.apply(Control::Animation(Switch::Off)).unwrap();
+        let error = c.apply(Control::Frames(Step::Up)).unwrap_err();
+        assert!(error.contains("animation is off"), "{error}");
+        assert_eq!(c.frames, DEFAULT_FRAMES, "unchanged");
+        assert!(c.apply(Control::RotationSpeed(Step::Up)).is_err());
+        assert_eq!(c.rotation_speed, DEFAULT_ROTATION_DEGREES_PER_STEP);
+        c.apply(Control::Stereo(Switch::Off)).unwrap();
+        for control in [
+            Control::Magnitude(Step::Up),
+            Control::Balance(Step::Down),
+            Control::SwapEyes,
+        ] {
+            assert!(c.apply(control).is_err());
+        }
+        assert_eq!(
+            (c.magnitude, c.balance, c.swap_eyes),
+            (1.0, DEFAULT_BALANCE, false)
+        );
+        c.apply(Control::StereoMode(StereoMode::Anaglyph)).unwrap();
+        c.apply(Control::SwapEyes).unwrap();
+        assert!(c.swap_eyes, "a stereo mode turns stereo on");
     }
 
     #[test]
     fn stereo_switches_and_modes() {
         let mut c = controls();
-        c.apply(Control::Stereo(Switch::Off));
+        c.apply(Control::Stereo(Switch::Off)).unwrap();
         assert_eq!(c.effective_mode(), StereoMode::Mono);
-        c.apply(Control::Stereo(Switch::On));
+        c.apply(Control::Stereo(Switch::On)).unwrap();
         assert_eq!(c.effective_mode(), StereoMode::FrameSequential);
-        c.apply(Control::StereoMode(StereoMode::Anaglyph));
+        c.apply(Control::StereoMode(StereoMode::Anaglyph)).unwrap();
         assert_eq!(c.effective_mode(), StereoMode::Anaglyph);
-        c.apply(Control::StereoMode(StereoMode::Mono));
+        c.apply(Control::StereoMode(StereoMode::Mono)).unwrap();
         assert!(!c.stereo_on);
-        c.apply(Control::Stereo(Switch::Toggle));
+        c.apply(Control::Stereo(Switch::Toggle)).unwrap();
         assert_eq!(
             c.effective_mode(),
             StereoMode::Anaglyph,
             "the last stereo mode comes back"
         );
-        c.apply(Control::SwapEyes);
+        c.apply(Control::SwapEyes).unwrap();
         assert!(c.swap_eyes);
     }
 
@@ -343,7 +392,7 @@ mod tests {
             assert!(report.comfortable(), "zoom {}: {report:?}", c.zoom);
             assert!(camera.separation() > 0.0, "still stereo at zoom {}", c.zoom);
             distances.push(camera.plane_distance());
-            c.apply(Control::Zoom(Step::Up));
+            c.apply(Control::Zoom(Step::Up)).unwrap();
         }
         assert!(
             distances.windows(2).all(|w| w[1] < w[0]),
@@ -367,21 +416,21 @@ mod tests {
         let base = StereoCamera::default();
         let mut c = controls();
         let before = c.camera(&base, body_depth(), ASPECT, &screen);
-        c.apply(Control::Magnitude(Step::Down));
-        c.apply(Control::Balance(Step::Up));
-        c.apply(Control::Rotation(Switch::On));
+        c.apply(Control::Magnitude(Step::Down)).unwrap();
+        c.apply(Control::Balance(Step::Up)).unwrap();
+        c.apply(Control::Rotation(Switch::On)).unwrap();
         c.advance(160);
         let after = c.camera(&base, body_depth(), ASPECT, &screen);
         assert!(after.separation() < before.separation());
         assert!((after.balance - 1.1).abs() < 1e-6);
         assert!((after.turn_deg - 1.0).abs() < 1e-6);
-        c.apply(Control::Balance(Step::Down));
+        c.apply(Control::Balance(Step::Down)).unwrap();
         assert_eq!(c.balance, DEFAULT_BALANCE, "+ then - returns exactly");
         for _ in 0..30 {
-            c.apply(Control::Balance(Step::Down));
+            c.apply(Control::Balance(Step::Down)).unwrap();
         }
         assert_eq!(c.balance, 0.0);
-        c.apply(Control::Stereo(Switch::Off));
+        c.apply(Control::Stereo(Switch::Off)).unwrap();
         let mono = c.camera(&base, body_depth(), ASPECT, &screen);
         assert_eq!(mono.separation(), 0.0);
     }
@@ -391,14 +440,14 @@ mod tests {
         let mut c = controls();
         c.advance_time(0.5, 2.0, 120);
         assert_eq!(c.frame, 60);
-        c.apply(Control::Speed(0.25));
+        c.apply(Control::Speed(0.25)).unwrap();
         c.advance_time(1.0, 2.0, 120);
         assert_eq!(c.frame, 90);
-        c.apply(Control::Speed(9.0));
+        c.apply(Control::Speed(9.0)).unwrap();
         assert_eq!(c.speed, MAX_SPEED);
         c.advance_time(1.0, 2.0, 120);
         assert!((c.time_s - 0.75).abs() < 1e-9, "loops: {}", c.time_s);
-        c.apply(Control::Animation(Switch::Off));
+        c.apply(Control::Animation(Switch::Off)).unwrap();
         c.advance_time(1.0, 2.0, 120);
         assert!((c.time_s - 0.75).abs() < 1e-9, "paused");
     }

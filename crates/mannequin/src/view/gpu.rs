@@ -261,6 +261,20 @@ impl WindowGpu {
             .is_some_and(|e| e.drawn && e.extent == extent && e.layers == eye_layers(mode))
     }
 
+    /// Whether the window's surface can present `width` × `height`, and if not, why.
+    pub fn check_size(&self, width: u32, height: u32) -> anyhow::Result<()> {
+        crate::image_size::check(width, height).map_err(anyhow::Error::msg)?;
+        let max = self.swapchain.max_extent()?;
+        if width > max.width || height > max.height {
+            anyhow::bail!(
+                "the window's surface presents at most {}x{} pixels",
+                max.width,
+                max.height
+            );
+        }
+        Ok(())
+    }
+
     pub fn resize(&mut self, width: u32, height: u32) {
         self.swapchain.resize(vk::Extent2D { width, height });
     }

@@ -2,12 +2,16 @@
 //! dialog (Figure 34) and the file prompts, drawn with egui. Every item produces a
 //! [`Command`]; the keyboard shortcuts shown here are handled in [`shortcut`].
 
-use body::{Axis, Joint, JointLimits, Measure, Profile, Range};
+use body::{Axis, BodySize, Joint, JointLimits, Measure, Profile, Range};
 use winit::keyboard::{Key, ModifiersState, NamedKey};
 
 use super::command::{Command, Control, Step, StereoMode, Switch};
 use super::controls::{Controls, MAX_SPEED, MIN_SPEED};
 use crate::people::{same_name, Library, Replace};
+
+/// What the menus show about the person.
+/// The message box's egui id.
+const MESSAGE_WINDOW: &str = "message box";
 
 /// What the menus show about the person.
 pub struct Person<'a> {
@@ -36,8 +40,11 @@ struct SizeDialog {
     name: String,
     /// The person's name when the dialog opened: OK under it keeps that person's own file.
     original: String,
+    /// The size the dialog was opened with: each value is checked on it, in turn.
+    size: BodySize,
     fields: Vec<(Measure, String)>,
-    error: Option<String>,
+    /// What is wrong, and the field it is about (the dialog stays open).
+    error: Option<(Option<Measure>, String)>,
     /// OK was pressed on the name of another person in the library: replace them?
     confirm_replace: bool,
 }
@@ -120,6 +127,7 @@ impl Menus {
         self.size_dialog = Some(SizeDialog {
             name: profile.name.to_string(),
             original: profile.name.to_string(),
+            size: profile.size.clone(),
             fields: Measure::DIALOG
                 .iter()
                 .map(|&m| (m, format!("{}", profile.size.get(m))))
@@ -209,8 +217,15 @@ impl Menus {
         self.prompt_window(&ctx, &mut commands);
         if let Some(message) = self.message.clone() {
             let mut open = true;
+            // Its width follows the screen's every frame: a size kept from a moment the window
+            // was tiny would keep the message a few letters wide.
+            let width = (ctx.content_rect().width() - 40.0).clamp(40.0, 480.0);
             egui::Window::new("Message")
+                .id(egui::Id::new(MESSAGE_WINDOW))
                 .collapsible(false)
+                .resizable(false)
+                .min_width(width)
+                .max_width(width)
                 .open(&mut open)
                 .show(&ctx, |ui| ui.label(message));
             if !open {
@@ -328,13 +343,18 @@ impl Menus {
                             }
                             ui.end_row();
                         }
+                        let wrong = dialog.error.as_ref().and_then(|(measure, _)| *measure);
                         for (measure, text) in &mut dialog.fields {
-                            ui.label(measure.name());
+                            if wrong == Some(*measure) {
+                                ui.colored_label(egui::Color32::LIGHT_RED, measure.name());
+                            } else {
+                                ui.label(measure.name());
+                            }
                             ui.text_edit_singleline(text);
                             ui.end_row();
                         }
                     });
-                if let Some(error) = &dialog.error {
+                if let Some((_, error)) = &dialog.error {
                     ui.colored_label(egui::Color32::LIGHT_RED, error);
                 }
                 if dialog.confirm_replace {
@@ -567,26 +587,29 @@ impl SizeDialog {
             .map(String::as_str)
     }
 
-    /// The dialog's values as commands, or what is wrong with them (nothing is applied then).
-    fn commands(&self) -> Result<Vec<Command>, String> {
+    /// The dialog's values as commands, or what is wrong with them and the field it is about
+    /// (nothing is applied then). Each value is checked in turn on the size the dialog opened
+    /// with, as the commands will run, so an implausible one is named with its range.
+    fn commands(&self) -> Result<Vec<Command>, (Option<Measure>, String)> {
         let name = self.name.trim();
-        if name.is_empty() {
-            return Err("the name must not be empty".into());
-        }
+        body::profile::check_name(name).map_err(|message| (None, format!("Name: {message}")))?;
         let mut commands = vec![Command::BodyName(name.to_string())];
+        let mut size = self.size.clone();
         for (measure, text) in &self.fields {
+            let wrong = |message: String| (Some(*measure), message);
             let value = text
                 .trim()
                 .parse::<f32>()
                 .ok()
                 .filter(|v| v.is_finite() && *v > 0.0)
                 .ok_or_else(|| {
-                    format!(
+                    wrong(format!(
                         "{}: expected a positive number, got `{}`",
                         measure.name(),
                         text.trim()
-                    )
+                    ))
                 })?;
+            size = size.with_value(*measure, value).map_err(wrong)?;
             commands.push(Command::Size {
                 measure: measure.name().to_string(),
                 value,
@@ -837,10 +860,78 @@ mod tests {
             value: 0.8
         }));
         dialog.fields[0].1 = "tall".into();
-        let error = dialog.commands().unwrap_err();
+        let (field, error) = dialog.commands().unwrap_err();
+        assert_eq!(field, Some(Measure::TorsoHeight));
         assert!(
             error.contains("torso_height") && error.contains("tall"),
             "{error}"
+        );
+    }
+
+    #[test]
+    fn an_implausible_size_names_the_measure_changed_and_its_range() {
+        let profile = Profile::default();
+        let dir = tempfile::tempdir().unwrap();
+        let mut menus = Menus::new(Library::at(dir.path()));
+        menus.open_size_dialog(&Person {
+            profile: &profile,
+            violations: 0,
+        });
+        let dialog = menus.size_dialog.as_mut().unwrap();
+        dialog.fields[0].1 = "50".into();
+        let (field, error) = dialog.commands().unwrap_err();
+        assert_eq!(field, Some(Measure::TorsoHeight), "{error}");
+        assert!(
+            error.starts_with("torso_height = 50 is out of range") && error.contains("may be from"),
+            "{error}"
+        );
+        dialog.name = " ".into();
+        assert_eq!(
+            dialog.commands().unwrap_err().0,
+            None,
+            "the name is wrong first"
+        );
+    }
+
+    #[test]
+    fn a_message_opened_on_a_tiny_window_widens_with_the_window() {
+        let dir = tempfile::tempdir().unwrap();
+        let ctx = egui::Context::default();
+        let mut menus = Menus::new(Library::at(dir.path()));
+        menus.message = Some("clip.toml:3:9: expected a number of degrees, found `ten`".into());
+        let profile = Profile::default();
+        let person = Person {
+            profile: &profile,
+            violations: 0,
+        };
+        let controls = Controls::new(StereoMode::Anaglyph);
+        for (width, height) in [(1.0, 1.0), (1280.0, 720.0)] {
+            for _ in 0..3 {
+                let input = egui::RawInput {
+                    screen_rect: Some(egui::Rect::from_min_size(
+                        egui::Pos2::ZERO,
+                        egui::vec2(width, height),
+                    )),
+                    ..Default::default()
+                };
+                let mut output = ctx.run_ui(input, |ui| {
+                    let timeline = Timeline {
+                        position_s: 0.0,
+                        duration_s: 8.0,
+                    };
+                    menus.show(ui, &controls, &person, timeline, "assumed");
+                });
+                // No renderer here to take the font texture.
+                output.textures_delta.clear();
+            }
+        }
+        let rect = ctx
+            .memory(|m| m.area_rect(egui::Id::new(MESSAGE_WINDOW)))
+            .expect("the message window is shown");
+        assert!(
+            rect.width() > 300.0,
+            "the message box is {} wide",
+            rect.width()
         );
     }
 

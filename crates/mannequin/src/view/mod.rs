@@ -45,15 +45,19 @@ pub struct ViewArgs {
     /// Commands to run, one a line (see docs/viewer.md).
     #[arg(long, value_name = "FILE")]
     pub script: Option<PathBuf>,
-    /// Write run statistics as JSON here at exit.
+    /// Write run statistics as JSON here at exit (checked at start: the folder must exist).
     #[arg(long, value_name = "FILE")]
     pub stats: Option<PathBuf>,
     /// Write every refresh's (time, eye, refresh) as JSON Lines here, from a listener thread.
     #[arg(long, value_name = "FILE")]
     pub refresh_log: Option<PathBuf>,
-    /// Exit after presenting this many frames.
-    #[arg(long, value_name = "N")]
+    /// Exit after presenting this many frames (at least 1).
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
     pub exit_after_frames: Option<u64>,
+    /// Replace existing --stats and --refresh-log files (by default an existing file is an
+    /// error and is kept; screenshots and saved profiles never replace a file).
+    #[arg(long)]
+    pub overwrite: bool,
     /// Report what the driver offers for stereo presentation, then exit.
     #[arg(long)]
     pub probe: bool,
@@ -61,29 +65,36 @@ pub struct ViewArgs {
     pub emitter: EmitterArgs,
 }
 
-/// The shutter-glasses emitter, driven from the viewer's refresh reports.
+/// The shutter-glasses emitter, driven from the viewer's refresh reports. Every other
+/// `--emitter-…` option needs `--emitter`: without it there is nothing for it to change.
 #[derive(clap::Args)]
 pub struct EmitterArgs {
     /// The emitter's serial port (e.g. /dev/serial/by-id/…).
     #[arg(long = "emitter", value_name = "PORT")]
     pub port: Option<PathBuf>,
     /// lines, vesa, bytes or framed.
-    #[arg(long = "emitter-protocol", default_value = "lines")]
+    #[arg(long = "emitter-protocol", default_value = "lines", requires = "port")]
     pub protocol: String,
-    #[arg(long = "emitter-baud", default_value_t = 115_200)]
+    #[arg(long = "emitter-baud", default_value_t = 115_200, requires = "port")]
     pub baud: u32,
     /// Delay from the vertical blank to the shutter change, µs.
-    #[arg(long = "emitter-phase-us", default_value_t = 0)]
+    #[arg(long = "emitter-phase-us", default_value_t = 0, requires = "port")]
     pub phase_us: u64,
     /// How long a shutter stays open each refresh, µs (default: until the next refresh).
-    #[arg(long = "emitter-open-us")]
+    #[arg(long = "emitter-open-us", requires = "port")]
     pub open_us: Option<u64>,
     /// Both shutters closed for this long before each eye opens, µs.
-    #[arg(long = "emitter-dark-gap-us", default_value_t = 0)]
+    #[arg(long = "emitter-dark-gap-us", default_value_t = 0, requires = "port")]
     pub dark_gap_us: u64,
     /// Open the other eye's shutter (glasses or wiring the wrong way round).
-    #[arg(long = "emitter-swap")]
+    #[arg(long = "emitter-swap", requires = "port")]
     pub swap: bool,
+}
+
+impl ViewArgs {
+    fn existing(&self) -> crate::output::Existing {
+        crate::output::Existing::replaced_if(self.overwrite)
+    }
 }
 
 impl EmitterArgs {
@@ -125,9 +136,9 @@ pub fn run(args: ViewArgs) -> anyhow::Result<()> {
     if args.probe {
         return probe();
     }
-    if args.width == 0 || args.height == 0 {
-        anyhow::bail!("--width and --height must be at least 1");
-    }
+    crate::image_size::check(args.width, args.height).map_err(|problem| {
+        anyhow::anyhow!("--width {} --height {}: {problem}", args.width, args.height)
+    })?;
     app::run(args)
 }
 

@@ -193,9 +193,9 @@ impl Stats {
     }
 
     /// Writes the JSON beside `path` first, then renames it into place.
-    pub fn write(&self, path: &Path) -> anyhow::Result<()> {
+    pub fn write(&self, path: &Path, existing: crate::output::Existing) -> anyhow::Result<()> {
         let json = serde_json::to_string_pretty(self).context("encoding the stats")?;
-        crate::output::write_file(path, json.as_bytes(), crate::output::Existing::Replace)
+        crate::output::write_file(path, json.as_bytes(), existing)
             .with_context(|| format!("writing the stats to {}", path.display()))
     }
 }
