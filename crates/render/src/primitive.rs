@@ -188,6 +188,23 @@ mod tests {
         let half_fov = (camera.vertical_fov_deg.to_radians() * 0.5).tan();
         let seen = camera.camera_distance - camera.height / half_fov;
         assert!((range.nearest_z - seen).abs() < 1e-4);
+        // The square's far edge, or its far corner once turned by 45°.
+        assert!((range.farthest_z + 3.0).abs() < 1e-4);
+        let turned = StereoCamera {
+            turn_deg: 45.0,
+            ..camera
+        };
+        let range = Scene::default().depth_range(&turned).unwrap();
         assert!((range.farthest_z + 3.0 * std::f32::consts::SQRT_2).abs() < 1e-4);
+        // A floor that follows its subject is measured where it is.
+        let moved = Scene {
+            floor: Some(Floor {
+                centre: [0.0, -2.0],
+                ..Floor::default()
+            }),
+            ..Scene::default()
+        };
+        let range = moved.depth_range(&camera).unwrap();
+        assert!((range.farthest_z + 5.0).abs() < 1e-4);
     }
 }
