@@ -2,6 +2,7 @@
 
 mod animate_cmd;
 mod body_cmd;
+mod compare_cmd;
 mod convert_cmd;
 mod emitter_cmd;
 mod image_size;
@@ -29,6 +30,8 @@ struct Cli {
 enum Command {
     /// Print the animated pose of every frame as JSON Lines.
     Animate(animate_cmd::AnimateArgs),
+    /// Compare a trainee's golf swing with an expert's: events, tempo, deviations, metrics.
+    Compare(compare_cmd::CompareArgs),
     /// Convert a motion between BVH, clip TOML and the seed's data.txt, on a person's body.
     Convert(convert_cmd::ConvertArgs),
     /// Body profiles: print the default, build one from stature, check a file.
@@ -59,6 +62,7 @@ fn main() -> std::process::ExitCode {
     let result = match cli.command {
         Command::Animate(args) => animate_cmd::run(args),
         Command::Body(cmd) => body_cmd::run(cmd),
+        Command::Compare(args) => compare_cmd::run(args),
         Command::Convert(args) => convert_cmd::run(args),
         Command::Render(args) => render_cmd::run(args),
         Command::View(args) => view::run(args),

@@ -1,0 +1,247 @@
+//! `mannequin compare TRAINEE EXPERT`: both motions on the trainee's body, their swing events,
+//! the alignment through the events, per joint and axis deviations, tempo and metrics, written
+//! to `DIR/comparison.json`.
+
+use crate::motion::load_motion;
+use crate::output::{write_file, Existing};
+use animation::clip_file::articulation_name;
+use animation::Clip;
+use anyhow::{bail, Context as _};
+use body::{Axis, Body, Part, Profile, PART_COUNT};
+use serde_json::{json, Map, Value};
+use std::path::{Path, PathBuf};
+use swing::{Anchor, Difference, DtwOptions, Events, Features, Series};
+
+#[derive(clap::Args)]
+pub struct CompareArgs {
+    /// The trainee's motion: a BVH capture, a clip TOML or a data.txt.
+    pub trainee: PathBuf,
+    /// The expert's motion, compared on the trainee's body.
+    pub expert: PathBuf,
+    /// The trainee's body (TOML profile); the seed's default body otherwise. Both motions are
+    /// put on it, so sizes never show up as differences.
+    #[arg(long, value_name = "PROFILE")]
+    pub trainee_body: Option<PathBuf>,
+    /// The body the expert's motion was made on (its root travel is scaled from it to the
+    /// trainee's); the seed's default body otherwise.
+    #[arg(long, value_name = "PROFILE")]
+    pub expert_body: Option<PathBuf>,
+    /// The trainee's events (TOML, `name = frame`) instead of finding them.
+    #[arg(long, value_name = "FILE")]
+    pub events_trainee: Option<PathBuf>,
+    /// The expert's events (TOML, `name = frame`) instead of finding them.
+    #[arg(long, value_name = "FILE")]
+    pub events_expert: Option<PathBuf>,
+    /// A Sakoe–Chiba band for the alignment, in frames (per phase); none by default.
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
+    pub window: Option<u32>,
+    /// The folder to write into (created if missing).
+    #[arg(long, value_name = "DIR", default_value = "comparison")]
+    pub out: PathBuf,
+    /// Replace the files of an earlier comparison in DIR.
+    #[arg(long)]
+    pub overwrite: bool,
+}
+
+/// One side of the comparison, measured on the trainee's body.
+struct Side {
+    clip: Clip,
+    features: Features,
+    events: Events,
+    lead: swing::Lead,
+    angles: Vec<f64>,
+}
+
+pub fn run(args: CompareArgs) -> anyhow::Result<()> {
+    let json_path = args.out.join("comparison.json");
+    let existing = if args.overwrite {
+        Existing::Replace
+    } else {
+        if json_path.exists() {
+            bail!(
+                "{} already exists and is kept as it is: choose another --out or add --overwrite",
+                json_path.display()
+            );
+        }
+        Existing::Keep
+    };
+    let trainee_body = body_of(args.trainee_body.as_deref())?;
+    let expert_body = body_of(args.expert_body.as_deref())?;
+    let trainee = side(
+        &args.trainee,
+        &trainee_body,
+        &trainee_body,
+        args.events_trainee.as_deref(),
+    )?;
+    let expert = side(
+        &args.expert,
+        &expert_body,
+        &trainee_body,
+        args.events_expert.as_deref(),
+    )?;
+    if trainee.features.frame_rate != expert.features.frame_rate {
+        bail!(
+            "{} is at {} Hz and {} at {} Hz; compare motions captured at the same rate",
+            args.trainee.display(),
+            trainee.features.frame_rate,
+            args.expert.display(),
+            expert.features.frame_rate
+        );
+    }
+    let dims = PART_COUNT * 3;
+    let trainee_series = Series::new(&trainee.angles, dims)?;
+    let expert_series = Series::new(&expert.angles, dims)?;
+    let anchors: Vec<Anchor> = trainee
+        .events
+        .named()
+        .iter()
+        .zip(expert.events.named())
+        .map(|(&(_, t), (_, e))| Anchor {
+            trainee: t,
+            expert: e,
+        })
+        .collect();
+    let options = DtwOptions {
+        window: args.window.map(|w| w as usize),
+        derivative: false,
+    };
+    let alignment = swing::align_ignoring_offsets(trainee_series, expert_series, &anchors, options)
+        .context("aligning the trainee with the expert")?;
+    let deviations = swing::deviations(
+        trainee_series,
+        expert_series,
+        &alignment.frame_map(),
+        Difference::Degrees,
+    )?;
+    let mut joints = Map::new();
+    for part in Part::ALL {
+        let mut axes = Map::new();
+        for axis in Axis::ALL {
+            let d = &deviations[part.index() * 3 + axis.index()];
+            axes.insert(
+                axis.name().to_string(),
+                json!({"rms_deg": d.rms, "max_deg": d.max, "mean_deg": d.mean,
+                       "max_at_trainee_frame": d.max_at_trainee_frame}),
+            );
+        }
+        joints.insert(articulation_name(part).to_string(), Value::Object(axes));
+    }
+    let trainee_metrics = swing::metrics(&trainee.features, &trainee.events, trainee.lead);
+    let expert_metrics = swing::metrics(&expert.features, &expert.events, expert.lead);
+    let mut metrics = Map::new();
+    for (t, e) in trainee_metrics.iter().zip(&expert_metrics) {
+        metrics.insert(
+            t.name.clone(),
+            json!({"trainee": t.value, "expert": e.value, "unit": t.unit}),
+        );
+    }
+    let report = json!({
+        "trainee": describe(&args.trainee, &trainee),
+        "expert": describe(&args.expert, &expert),
+        "events": {"trainee": events_json(&trainee), "expert": events_json(&expert)},
+        "event_times_s": {"trainee": event_times(&trainee), "expert": event_times(&expert)},
+        "tempo": {"trainee": tempo_json(&trainee), "expert": tempo_json(&expert)},
+        "alignment": {"distance_deg": alignment.distance(), "window": args.window},
+        "joints": joints,
+        "metrics": metrics,
+        "kinematic_sequence": {
+            "trainee": sequence_json(&trainee),
+            "expert": sequence_json(&expert),
+        },
+    });
+    std::fs::create_dir_all(&args.out)
+        .with_context(|| format!("creating {}", args.out.display()))?;
+    let mut text = serde_json::to_string_pretty(&report)?;
+    text.push('\n');
+    write_file(&json_path, text.as_bytes(), existing)?;
+    println!("{}", json_path.display());
+    Ok(())
+}
+
+fn body_of(profile: Option<&Path>) -> anyhow::Result<Body> {
+    let profile = match profile {
+        Some(path) => Profile::load(path)?,
+        None => Profile::default(),
+    };
+    Ok(Body::new(profile.size))
+}
+
+/// Loads a motion made on `own` body, puts it on `target` (root travel scaled by their
+/// heights; angles carry over as they are), measures it and finds or reads its events.
+fn side(path: &Path, own: &Body, target: &Body, events: Option<&Path>) -> anyhow::Result<Side> {
+    let mut clip = load_motion(path, None, own)?;
+    let scale = target.standing_height() / own.standing_height();
+    for key in &mut clip.keys {
+        key.pose.translation *= scale;
+    }
+    let features = Features::measure(&clip, target)
+        .with_context(|| format!("{}: measuring the swing", path.display()))?;
+    let events = match events {
+        Some(file) => Events::load(file, features.len())?,
+        None => Events::detect(&features).with_context(|| {
+            format!(
+                "{}: finding the swing events (set them with --events-trainee/--events-expert)",
+                path.display()
+            )
+        })?,
+    };
+    let lead = swing::lead_side(&features, events.address, events.top);
+    let rate = features.frame_rate;
+    let angles = (0..features.len() as u64)
+        .flat_map(|frame| {
+            let pose = clip.sample_frame(frame, rate);
+            pose.rotations
+                .into_iter()
+                .flat_map(|r| r.to_array().map(f64::from))
+                .collect::<Vec<_>>()
+        })
+        .collect();
+    Ok(Side {
+        clip,
+        features,
+        events,
+        lead,
+        angles,
+    })
+}
+
+fn describe(path: &Path, side: &Side) -> Value {
+    json!({
+        "file": path.display().to_string(),
+        "name": side.clip.name,
+        "frames": side.features.len(),
+        "frame_rate": side.features.frame_rate,
+        "lead": match side.lead { swing::Lead::Left => "left", swing::Lead::Right => "right" },
+    })
+}
+
+fn events_json(side: &Side) -> Value {
+    let mut map = Map::new();
+    for (name, frame) in side.events.named() {
+        map.insert(name.to_string(), json!(frame));
+    }
+    Value::Object(map)
+}
+
+fn event_times(side: &Side) -> Value {
+    let mut map = Map::new();
+    for (name, frame) in side.events.named() {
+        map.insert(name.to_string(), json!(side.features.seconds(frame as f64)));
+    }
+    Value::Object(map)
+}
+
+fn tempo_json(side: &Side) -> Value {
+    let tempo = swing::Tempo::of(&side.features, &side.events);
+    json!({"backswing_s": tempo.backswing_s, "downswing_s": tempo.downswing_s, "ratio": tempo.ratio})
+}
+
+fn sequence_json(side: &Side) -> Value {
+    swing::kinematic_sequence(&side.features, &side.events, side.lead)
+        .into_iter()
+        .map(|p| {
+            json!({"segment": p.segment, "peak_deg_per_s": p.deg_per_s, "frame": p.frame,
+                   "ms_from_impact": p.ms_from_impact})
+        })
+        .collect()
+}

@@ -1,0 +1,179 @@
+//! `mannequin compare`: a swing against itself, a stretched copy, an offset copy and the same
+//! swing on two bodies, through the program and its comparison.json.
+
+use animation::clip_file::articulation_name;
+use animation::Clip;
+use body::{Part, Profile};
+use e2e::{assert_clean_failure, fixture, mannequin, stderr_of};
+use serde_json::Value;
+use std::path::Path;
+
+const SWING: &str = "mocap/cmu-64_01-golf-swing-daz-skeleton.bvh";
+
+fn path(p: &Path) -> &str {
+    p.to_str().expect("a UTF-8 path")
+}
+
+/// Runs a comparison into a fresh folder of `dir` and reads its JSON.
+fn compare(dir: &Path, trainee: &Path, expert: &Path, extra: &[&str]) -> Value {
+    let out = dir.join(format!("out-{}", std::fs::read_dir(dir).unwrap().count()));
+    let mut args = vec!["compare", path(trainee), path(expert), "--out", path(&out)];
+    args.extend_from_slice(extra);
+    let output = mannequin(&args);
+    assert!(output.status.success(), "{}", stderr_of(&output));
+    let text = std::fs::read_to_string(out.join("comparison.json")).expect("comparison.json");
+    serde_json::from_str(&text).expect("JSON")
+}
+
+/// The swing as a clip TOML on a body (the default one without a profile).
+fn swing_clip(dir: &Path, bvh: &Path, profile: Option<&Path>, name: &str) -> std::path::PathBuf {
+    let out = dir.join(name);
+    let mut args = vec!["convert", path(bvh), path(&out)];
+    if let Some(profile) = profile {
+        args.extend(["--body", path(profile)]);
+    }
+    let output = mannequin(&args);
+    assert!(output.status.success(), "{}", stderr_of(&output));
+    out
+}
+
+/// Every joint/axis deviation: (joint, axis, rms, max).
+fn deviations(report: &Value) -> Vec<(String, String, f64, f64)> {
+    let mut out = Vec::new();
+    for (joint, axes) in report["joints"].as_object().expect("joints") {
+        for (axis, d) in axes.as_object().expect("axes") {
+            out.push((
+                joint.clone(),
+                axis.clone(),
+                d["rms_deg"].as_f64().expect("rms"),
+                d["max_deg"].as_f64().expect("max"),
+            ));
+        }
+    }
+    assert_eq!(out.len(), 18 * 3, "every joint and axis");
+    out
+}
+
+fn assert_all_below(report: &Value, limit: f64, except: Option<(&str, &str)>) {
+    for (joint, axis, rms, max) in deviations(report) {
+        if except == Some((joint.as_str(), axis.as_str())) {
+            continue;
+        }
+        assert!(max < limit, "{joint} {axis}: max {max}° (rms {rms}°)");
+    }
+}
+
+#[test]
+fn a_swing_against_itself_deviates_nowhere_and_measures_the_same() {
+    let Some(swing) = fixture(SWING) else {
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let report = compare(dir.path(), &swing, &swing, &[]);
+    assert_all_below(&report, 1e-9, None);
+    assert_eq!(report["events"]["trainee"], report["events"]["expert"]);
+    assert_eq!(report["tempo"]["trainee"], report["tempo"]["expert"]);
+    for (name, m) in report["metrics"].as_object().expect("metrics") {
+        assert_eq!(m["trainee"], m["expert"], "{name}");
+        assert!(m["unit"].is_string(), "{name}");
+    }
+    for event in ["address", "takeaway", "top", "impact", "finish"] {
+        assert!(report["events"]["trainee"][event].is_u64(), "{event}");
+    }
+}
+
+#[test]
+fn a_backswing_stretched_by_1_3_aligns_and_shows_in_the_tempo() {
+    let Some(swing) = fixture(SWING) else {
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let original = swing_clip(dir.path(), &swing, None, "swing.toml");
+    let itself = compare(dir.path(), &original, &original, &[]);
+    let frame_s = |name: &str| itself["events"]["trainee"][name].as_f64().unwrap() / 120.0;
+    let (address, top) = (frame_s("address"), frame_s("top"));
+    let mut clip = Clip::load(&original).unwrap();
+    for key in &mut clip.keys {
+        let t = f64::from(key.time);
+        key.time = if t <= address {
+            t
+        } else if t <= top {
+            address + 1.3 * (t - address)
+        } else {
+            t + 0.3 * (top - address)
+        } as f32;
+    }
+    let stretched = dir.path().join("stretched.toml");
+    std::fs::write(&stretched, clip.to_toml()).unwrap();
+    let report = compare(dir.path(), &stretched, &original, &[]);
+    assert_all_below(&report, 0.5, None);
+    let backswing = |side: &str| report["tempo"][side]["backswing_s"].as_f64().unwrap();
+    let ratio = |side: &str| report["tempo"][side]["ratio"].as_f64().unwrap();
+    let stretch = backswing("trainee") / backswing("expert");
+    assert!((stretch - 1.3).abs() < 0.03, "backswing stretched {stretch}×");
+    let ratios = ratio("trainee") / ratio("expert");
+    assert!((ratios - 1.3).abs() < 0.05, "tempo ratio changed {ratios}×");
+}
+
+#[test]
+fn one_joint_offset_by_10_degrees_shows_there_only() {
+    let Some(swing) = fixture(SWING) else {
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let original = swing_clip(dir.path(), &swing, None, "swing.toml");
+    let mut clip = Clip::load(&original).unwrap();
+    for key in &mut clip.keys {
+        key.pose.rotations[Part::RLowerLeg.index()].x += 10.0;
+    }
+    let offset = dir.path().join("offset.toml");
+    std::fs::write(&offset, clip.to_toml()).unwrap();
+    let report = compare(dir.path(), &offset, &original, &[]);
+    let knee = articulation_name(Part::RLowerLeg);
+    let d = &report["joints"][knee]["x"];
+    for stat in ["rms_deg", "max_deg"] {
+        let value = d[stat].as_f64().unwrap();
+        assert!((value - 10.0).abs() < 0.5, "{knee} x {stat}: {value}°");
+    }
+    assert_all_below(&report, 0.5, Some((knee, "x")));
+}
+
+#[test]
+fn the_same_swing_on_a_short_and_a_tall_body_matches() {
+    let Some(swing) = fixture(SWING) else {
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let short = dir.path().join("short.toml");
+    let tall = dir.path().join("tall.toml");
+    Profile::from_stature(1.5, "short").unwrap().save(&short).unwrap();
+    Profile::from_stature(2.0, "tall").unwrap().save(&tall).unwrap();
+    let on_short = swing_clip(dir.path(), &swing, Some(&short), "on-short.toml");
+    let on_tall = swing_clip(dir.path(), &swing, Some(&tall), "on-tall.toml");
+    let report = compare(
+        dir.path(),
+        &on_short,
+        &on_tall,
+        &["--trainee-body", path(&short), "--expert-body", path(&tall)],
+    );
+    assert_all_below(&report, 0.5, None);
+}
+
+#[test]
+fn a_walk_is_refused_and_an_earlier_comparison_is_kept() {
+    let (Some(swing), Some(walk)) = (fixture(SWING), fixture("mocap/cmu-07_01-walk.bvh")) else {
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out");
+    let refused = mannequin(&["compare", path(&walk), path(&swing), "--out", path(&out)]);
+    let message = assert_clean_failure(&refused);
+    assert!(message.contains("not a golf swing"), "{message}");
+    assert!(message.contains("cmu-07_01-walk.bvh"), "{message}");
+    std::fs::create_dir(&out).unwrap();
+    std::fs::write(out.join("comparison.json"), "mine").unwrap();
+    let kept = mannequin(&["compare", path(&swing), path(&swing), "--out", path(&out)]);
+    let message = assert_clean_failure(&kept);
+    assert!(message.contains("already exists"), "{message}");
+    assert_eq!(std::fs::read_to_string(out.join("comparison.json")).unwrap(), "mine");
+}
