@@ -193,14 +193,9 @@ fn the_same_swing_on_a_short_and_a_tall_body_matches() {
     let dir = tempfile::tempdir().unwrap();
     let short = dir.path().join("short.toml");
     let tall = dir.path().join("tall.toml");
-    Profile::from_stature(1.5, "short")
-        .unwrap()
-        .save(&short)
-        .unwrap();
-    Profile::from_stature(2.0, "tall")
-        .unwrap()
-        .save(&tall)
-        .unwrap();
+    let profile = |stature: f32| Profile::from_stature(stature, "golfer").unwrap().to_toml();
+    std::fs::write(&short, profile(1.5)).unwrap();
+    std::fs::write(&tall, profile(2.0)).unwrap();
     let on_short = swing_clip(dir.path(), &swing, Some(&short), "on-short.toml");
     let on_tall = swing_clip(dir.path(), &swing, Some(&tall), "on-tall.toml");
     let report = compare(
@@ -227,7 +222,7 @@ fn a_walk_is_refused_and_an_earlier_comparison_is_kept() {
     std::fs::write(out.join("comparison.json"), "mine").unwrap();
     let kept = mannequin(&["compare", path(&swing), path(&swing), "--out", path(&out)]);
     let message = assert_clean_failure(&kept);
-    assert!(message.contains("already exists"), "{message}");
+    assert!(message.contains("comparison.json"), "{message}");
     assert_eq!(
         std::fs::read_to_string(out.join("comparison.json")).unwrap(),
         "mine"

@@ -3,7 +3,7 @@
 //! to `DIR/comparison.json`.
 
 use crate::motion::load_motion;
-use crate::output::{write_file, Existing};
+use crate::output::{check_free, write_file, Existing};
 use animation::clip_file::articulation_name;
 use animation::Clip;
 use anyhow::{bail, Context as _};
@@ -54,17 +54,9 @@ struct Side {
 
 pub fn run(args: CompareArgs) -> anyhow::Result<()> {
     let json_path = args.out.join("comparison.json");
-    let existing = if args.overwrite {
-        Existing::Replace
-    } else {
-        if json_path.exists() {
-            bail!(
-                "{} already exists and is kept as it is: choose another --out or add --overwrite",
-                json_path.display()
-            );
-        }
-        Existing::Keep
-    };
+    // The folder may not exist yet (it is made at the end); the file name is checked now.
+    let existing = Existing::replaced_if(args.overwrite);
+    check_free(&json_path, existing)?;
     let trainee_body = body_of(args.trainee_body.as_deref())?;
     let expert_body = body_of(args.expert_body.as_deref())?;
     let trainee = side(
