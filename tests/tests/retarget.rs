@@ -66,13 +66,15 @@ fn worst_direction_error(bvh: &Bvh, result: &Retargeted, body: &Body) -> (f32, S
     for (index, posed) in poses(result, body).iter().enumerate() {
         let source = bvh.world_pose(index + first).expect("a frame of the file");
         for (part, child) in SEGMENTS {
-            let (Some(a), Some(b)) = (result.map.source(part), result.map.source(child)) else {
+            let (Some(a), Some(b)) = (result.map.source(part), result.segment_tips[part.index()])
+            else {
                 continue;
             };
             let theirs = result.source_to_ours
                 * (source.position(b).expect("a joint") - source.position(a).expect("a joint"));
             let ours = posed.joint_position(child) - posed.joint_position(part);
             let error = degrees_between(ours, theirs);
+            assert!(error.is_finite(), "{part:?} at frame {index}: no direction");
             if error > worst.0 {
                 worst = (error, format!("{part:?} at frame {index}"));
             }
@@ -105,6 +107,23 @@ fn cmu_walk_and_golf_segments_follow_the_source_within_3_degrees() {
         let hips =
             result.source_to_ours * (rest.position(left).unwrap() - rest.position(right).unwrap());
         assert!(hips.x > 0.0, "{file}: {hips}");
+    }
+}
+
+#[test]
+fn the_cmu_chest_points_up_its_spine_not_sideways() {
+    // CMU's Neck sits on Spine1 (a zero offset): the chest must aim at the joint above it,
+    // or it rolls 80° to one side.
+    for file in ["mocap/cmu-07_01-walk.bvh", "mocap/cmu-64_04-golf-swing.bvh"] {
+        let Some(bvh) = load(file) else { continue };
+        let result = retargeted(&bvh, &person(1.75));
+        for key in &result.clip.keys {
+            let chest = key.pose.rotations[Part::Chest.index()];
+            assert!(
+                chest.z.abs() < 30.0 && chest.x.abs() < 45.0,
+                "{file}: chest {chest}"
+            );
+        }
     }
 }
 

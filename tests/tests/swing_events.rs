@@ -22,7 +22,9 @@ fn measured(path: &Path) -> swing::Features {
 const LABELS: [(&str, [usize; 7]); 2] = [
     (
         "mocap/cmu-64_04-golf-swing.bvh",
-        [104, 120, 167, 210, 247, 262, 327],
+        // Read again once the retarget aimed CMU's chest at Neck1 (Neck sits on Spine1): the
+        // arms hang from the chest, so the hands' curves moved by a few frames.
+        [107, 121, 166, 210, 247, 266, 326],
     ),
     (
         "mocap/cmu-64_01-golf-swing-daz-skeleton.bvh",

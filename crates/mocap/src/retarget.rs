@@ -26,6 +26,8 @@ pub struct Retargeted {
     /// The one fixed rotation from the source's world to ours (its left, up and forward to our
     /// +x, +y and +z).
     pub source_to_ours: Mat3,
+    /// Per part (by [`Part::index`]), the source joint its segment points to.
+    pub segment_tips: [Option<usize>; body::PART_COUNT],
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -93,6 +95,37 @@ struct Setup {
     rest: [Mat3; body::PART_COUNT],
     /// Source world length → our length: the ratio of leg lengths.
     scale: f32,
+    /// Per part, the source joint its segment points to (see [`segment_tips`]).
+    tips: [Option<usize>; body::PART_COUNT],
+}
+
+/// The source joint each of our segments points to: the joint mapped to the segment's far end,
+/// or, where that joint sits on top of the segment's own (CMU's `Neck` is at `Spine1`), the
+/// first joint below it that is not.
+fn segment_tips(
+    source: &Bvh,
+    map: &JointMap,
+    rest: &WorldPose,
+) -> [Option<usize>; body::PART_COUNT] {
+    let skeleton = source.skeleton();
+    let mut tips = [None; body::PART_COUNT];
+    for part in Part::ALL {
+        let (Some(joint), Some(mut tip)) = (
+            map.source(part),
+            segment_child(part).and_then(|child| map.source(child)),
+        ) else {
+            continue;
+        };
+        let at = |j: usize| rest.position(j).unwrap_or_default();
+        while at(tip).distance(at(joint)) < 1e-6 * (1.0 + at(joint).length()) {
+            match skeleton.children(tip).next() {
+                Some(child) => tip = child,
+                None => break,
+            }
+        }
+        tips[part.index()] = (at(tip).distance(at(joint)) > 0.0).then_some(tip);
+    }
+    tips
 }
 
 fn hip_line(map: &JointMap, pose: &WorldPose) -> Option<Vec3> {
@@ -146,15 +179,18 @@ fn setup(source: &Bvh, map: JointMap, body: &Body) -> Result<Setup, RetargetErro
 
     let standing = body.pose(&Pose::default());
     let ours = our_rest_directions(&standing);
+    let tips = segment_tips(source, &map, &rest);
     let mut corrections = [Mat3::IDENTITY; body::PART_COUNT];
     for part in Part::TOP_DOWN {
         let inherited = part
             .parent()
             .map_or(Mat3::IDENTITY, |p| corrections[p.index()]);
-        let theirs = match (part, segment_child(part)) {
-            (Part::Base, _) => hip_line(&map, &rest),
-            (_, Some(child)) => at(child).zip(at(part)).map(|(c, j)| c - j),
-            _ => None,
+        let theirs = match part {
+            Part::Base => hip_line(&map, &rest),
+            _ => tips[part.index()]
+                .and_then(|tip| rest.position(tip))
+                .zip(at(part))
+                .map(|(c, j)| c - j),
         };
         corrections[part.index()] = match theirs {
             Some(theirs) if at(part).is_some() => {
@@ -202,6 +238,7 @@ fn setup(source: &Bvh, map: JointMap, body: &Body) -> Result<Setup, RetargetErro
         world,
         rest: corrections,
         scale: our_leg / source_leg,
+        tips,
     })
 }
 
@@ -224,10 +261,12 @@ fn part_orientations(
         };
         let source_rotation = Mat3::from_quat(frame.orientation(joint).unwrap_or_default());
         let transferred = setup.world * source_rotation * world_t * setup.rest[part.index()];
-        let target = match (part, segment_child(part)) {
-            (Part::Base, _) => hip_line(&setup.map, frame),
-            (_, Some(child)) => at(child).zip(at(part)).map(|(c, j)| c - j),
-            _ => None,
+        let target = match part {
+            Part::Base => hip_line(&setup.map, frame),
+            _ => setup.tips[part.index()]
+                .and_then(|tip| frame.position(tip))
+                .zip(at(part))
+                .map(|(c, j)| c - j),
         };
         orientations[part.index()] = match target {
             Some(target) => {
@@ -365,5 +404,6 @@ pub fn retarget(
         skipped_reference_frame,
         map: setup.map,
         source_to_ours: setup.world,
+        segment_tips: setup.tips,
     })
 }
