@@ -35,7 +35,7 @@ pub enum MapError {
 }
 
 /// A built-in map: our part → the source joint's name (after any `prefix:`).
-type NameMap = [(Part, &'static str); 17];
+type NameMap = [(Part, &'static str); body::PART_COUNT];
 
 const CMU: NameMap = [
     (Part::Base, "Hips"),
@@ -55,6 +55,7 @@ const CMU: NameMap = [
     (Part::RUpperLeg, "RightUpLeg"),
     (Part::RLowerLeg, "RightLeg"),
     (Part::RFoot, "RightFoot"),
+    (Part::RToes, "RightToeBase"),
 ];
 
 const MIXAMO: NameMap = [
@@ -75,6 +76,7 @@ const MIXAMO: NameMap = [
     (Part::RUpperLeg, "RightUpLeg"),
     (Part::RLowerLeg, "RightLeg"),
     (Part::RFoot, "RightFoot"),
+    (Part::RToes, "RightToeBase"),
 ];
 
 const DAZ: NameMap = [
@@ -95,13 +97,7 @@ const DAZ: NameMap = [
     (Part::RUpperLeg, "rThigh"),
     (Part::RLowerLeg, "rShin"),
     (Part::RFoot, "rFoot"),
-];
-
-/// The right toes of each built-in map (the arrays above hold 17 of our 18 parts).
-const RIGHT_TOES: [(&str, &str); 3] = [
-    ("cmu", "RightToeBase"),
-    ("mixamo", "RightToeBase"),
-    ("daz", "rToe"),
+    (Part::RToes, "rToe"),
 ];
 
 /// A name without a namespace prefix (`mixamorig:Hips` → `Hips`).
@@ -165,9 +161,6 @@ impl JointMap {
                 let mut map = JointMap::empty(kind);
                 for (part, name) in table {
                     map.sources[part.index()] = find(name);
-                }
-                if let Some((_, toes)) = RIGHT_TOES.iter().find(|(k, _)| *k == kind) {
-                    map.sources[Part::RToes.index()] = find(toes);
                 }
                 map
             })
@@ -434,7 +427,6 @@ mod tests {
         let names: Vec<String> = MIXAMO
             .iter()
             .map(|(_, n)| format!("mixamorig:{n}"))
-            .chain(["mixamorig:RightToeBase".to_string()])
             .collect();
         let parents = vec![None; names.len()];
         let map = JointMap::detect_names(&names, &parents).unwrap();

@@ -330,15 +330,19 @@ fn follow_floor(keys: &mut [Keyframe], body: &Body, window: usize) {
         })
         .collect();
     let half = window / 2;
-    let around = |values: &[f32], i: usize| {
-        let (from, to) = (i.saturating_sub(half), (i + half + 1).min(values.len()));
-        values.get(from..to).unwrap_or_default().to_vec()
+    let around = |values: &[f32], i: usize| -> std::ops::Range<usize> {
+        i.saturating_sub(half)..(i + half + 1).min(values.len())
     };
     let contacts: Vec<f32> = (0..lows.len())
-        .map(|i| around(&lows, i).into_iter().fold(f32::INFINITY, f32::min))
+        .map(|i| {
+            lows[around(&lows, i)]
+                .iter()
+                .copied()
+                .fold(f32::INFINITY, f32::min)
+        })
         .collect();
     for (i, key) in keys.iter_mut().enumerate() {
-        let near = around(&contacts, i);
+        let near = &contacts[around(&contacts, i)];
         let floor = near.iter().sum::<f32>() / near.len().max(1) as f32;
         key.pose.translation.y -= floor.min(lows[i]);
     }
