@@ -1,0 +1,24 @@
+//! The body's surface as one skinned triangle mesh: positions and normals in the bind pose,
+//! each vertex weighted to at most four of the body's parts, ready to be deformed by a pose.
+//! It knows people (crates/body), not Vulkan.
+//!
+//! # Joints
+//!
+//! A mesh's joint index `j` is the body's part index: joint `j` is [`body::Part::ALL`]`[j]`
+//! (`Part::index`), so there are [`JOINT_COUNT`] (= [`body::PART_COUNT`], 18) joints and a
+//! joint's parent is its part's parent (the base is the root). A joint's transform is its part's
+//! world frame: the bind pose is [`bind_pose`] (the body standing with every angle 0, grounded
+//! on y = 0), so a joint's inverse bind matrix is `bind_pose(body).parts[j].inverse()`.
+//!
+//! # Meshes
+//!
+//! - [`mannequin_mesh`]: the boxes and spheres of today's look, each rigidly bound to its part.
+
+mod mannequin;
+mod mesh;
+
+pub use mannequin::mannequin_mesh;
+pub use mesh::{bind_pose, SkinnedMesh, JOINT_COUNT};
+
+#[cfg(test)]
+mod test_support;
