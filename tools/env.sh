@@ -1,6 +1,6 @@
 # Sourced by tools/test.sh and tools/run.sh: installs the system packages the program and its
 # tests need (once), and points the Vulkan loader at a software driver when no GPU driver is set.
-packages=(mesa-vulkan-drivers vulkan-validationlayers libvulkan1 xvfb xauth xdotool libudev-dev pkg-config)
+packages=(mesa-vulkan-drivers vulkan-validationlayers libvulkan1 xvfb xauth xdotool libudev-dev pkg-config chromium)
 missing=()
 for p in "${packages[@]}"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

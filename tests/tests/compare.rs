@@ -20,7 +20,12 @@ fn compare(dir: &Path, trainee: &Path, expert: &Path, extra: &[&str]) -> Value {
         "out-{}",
         std::fs::read_dir(dir).expect("the folder").count()
     ));
-    let mut args = vec!["compare", path(trainee), path(expert), "--out", path(&out)];
+    compare_into(&out, trainee, expert, extra)
+}
+
+/// Runs a comparison into `out` and reads its JSON.
+fn compare_into(out: &Path, trainee: &Path, expert: &Path, extra: &[&str]) -> Value {
+    let mut args = vec!["compare", path(trainee), path(expert), "--out", path(out)];
     args.extend_from_slice(extra);
     let output = mannequin(&args);
     assert!(output.status.success(), "{}", stderr_of(&output));
@@ -175,7 +180,8 @@ fn one_joint_offset_by_10_degrees_shows_there_only() {
     }
     let offset = dir.path().join("offset.toml");
     std::fs::write(&offset, clip.to_toml()).unwrap();
-    let report = compare(dir.path(), &offset, &original, &[]);
+    let out = dir.path().join("out");
+    let report = compare_into(&out, &offset, &original, &[]);
     let knee = articulation_name(Part::RLowerLeg);
     let d = &report["joints"][knee]["x"];
     for stat in ["rms_deg", "max_deg"] {
@@ -183,6 +189,24 @@ fn one_joint_offset_by_10_degrees_shows_there_only() {
         assert!((value - 10.0).abs() < 0.5, "{knee} x {stat}: {value}°");
     }
     assert_all_below(&report, 0.5, Some((knee, "x")));
+    // The heat map's part list leads with the offset part, which the JSON gives alone.
+    let parts = report["parts_rms_deg"].as_object().unwrap();
+    let lower_leg = Part::RLowerLeg.name();
+    let worst = parts
+        .iter()
+        .max_by(|a, b| a.1.as_f64().unwrap().total_cmp(&b.1.as_f64().unwrap()))
+        .unwrap();
+    assert_eq!(worst.0, lower_leg);
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    let table = html
+        .split("<th>part</th>")
+        .nth(1)
+        .expect("the heat map's table");
+    let first_row = table.split("</tr>").nth(1).expect("a first part");
+    assert!(
+        first_row.contains(&lower_leg.replace('_', " ")),
+        "{first_row}"
+    );
 }
 
 #[test]

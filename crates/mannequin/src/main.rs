@@ -10,6 +10,7 @@ mod motion;
 mod output;
 mod people;
 mod render_cmd;
+mod report;
 mod scene;
 mod view;
 
@@ -30,7 +31,8 @@ struct Cli {
 enum Command {
     /// Print the animated pose of every frame as JSON Lines.
     Animate(animate_cmd::AnimateArgs),
-    /// Compare a trainee's golf swing with an expert's: events, tempo, deviations, metrics.
+    /// Compare a trainee's golf swing with an expert's: events, tempo, deviations, metrics,
+    /// and a report page with plots and a heat map of the body.
     Compare(compare_cmd::CompareArgs),
     /// Convert a motion between BVH, clip TOML and the seed's data.txt, on a person's body.
     Convert(convert_cmd::ConvertArgs),

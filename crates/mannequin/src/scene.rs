@@ -55,6 +55,22 @@ pub fn body_scene(body: &Body, posed: &PosedBody, centre: Vec3) -> Scene {
 
 /// As [`body_scene`], with the parts in `tinted` drawn in the violation colour.
 pub fn tinted_body_scene(body: &Body, posed: &PosedBody, centre: Vec3, tinted: &[Part]) -> Scene {
+    painted_body_scene(body, posed, centre, |part, shape| {
+        if tinted.contains(&part) {
+            VIOLATION_COLOR
+        } else {
+            primitive_color(part, shape)
+        }
+    })
+}
+
+/// As [`body_scene`], each primitive in the colour `paint` gives its part (linear RGBA).
+pub fn painted_body_scene(
+    body: &Body,
+    posed: &PosedBody,
+    centre: Vec3,
+    paint: impl Fn(Part, Shape) -> [f32; 4],
+) -> Scene {
     let stature = body.standing_height();
     let scale = stature / SEED_STATURE;
     let floor = Floor::default();
@@ -66,11 +82,7 @@ pub fn tinted_body_scene(body: &Body, posed: &PosedBody, centre: Vec3, tinted: &
                 Primitive {
                     shape,
                     transform: p.transform.into(),
-                    color: if tinted.contains(&p.part) {
-                        VIOLATION_COLOR
-                    } else {
-                        primitive_color(p.part, shape)
-                    },
+                    color: paint(p.part, shape),
                 }
             })
             .collect(),

@@ -31,7 +31,8 @@ pub use events::{lead_side, Events, Lead, EVENT_NAMES};
 pub use features::{ArmPoints, Features, FrameFeatures};
 pub use frame_map::FrameMap;
 pub use metrics::{
-    kinematic_sequence, metrics, segment_speeds, Metric, SequencePeak, Tempo, SEQUENCE,
+    curves, kinematic_sequence, metrics, segment_speeds, Curve, Metric, SequencePeak, Tempo,
+    SEQUENCE,
 };
 pub use piecewise::{align, align_ignoring_offsets, Alignment, Anchor};
 pub use series::Series;

@@ -97,67 +97,99 @@ pub fn kinematic_sequence(features: &Features, events: &Events, lead: Lead) -> V
         .collect()
 }
 
-/// Every metric of one swing, in a fixed order (the same names for every swing).
-pub fn metrics(features: &Features, events: &Events, lead: Lead) -> Vec<Metric> {
+/// A quantity coaches follow through the swing, one value per frame.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Curve {
+    pub name: &'static str,
+    pub unit: &'static str,
+    pub values: Vec<f64>,
+}
+
+/// The swing's measured quantities frame by frame, in a fixed order (the same names for every
+/// swing): turns toward the trail side and X-factor from address, the pelvis's travel toward the
+/// target and up, the head's distance from where it was, the spine's bend, the lead elbow's bend
+/// and wrist's hinge.
+pub fn curves(features: &Features, events: &Events, lead: Lead) -> [Curve; 9] {
     let frames = &features.frames;
-    let at = |i: usize| &frames[i];
-    let address = at(events.address);
+    let address = &frames[events.address];
     // Turning toward the trail side: clockwise seen from above for a right-handed golfer.
     let trail = match lead {
         Lead::Left => -1.0,
         Lead::Right => 1.0,
     };
-    let pelvis_turn = |i: usize| trail * (at(i).pelvis_turn - address.pelvis_turn);
-    let thorax_turn = |i: usize| trail * (at(i).thorax_turn - address.thorax_turn);
-    let x_factor = |i: usize| thorax_turn(i) - pelvis_turn(i);
     // Toward the target: the lead side of the hip line at address, horizontal.
     let hips = address.hip_line;
     let left = Vec3::new(hips.x, 0.0, hips.z).normalize_or_zero();
     let target = if lead == Lead::Left { left } else { -left };
     let percent = |d: f32| 100.0 * f64::from(d) / features.stature;
-    let toward_target = |i: usize| percent((at(i).pelvis - address.pelvis).dot(target));
-    let lift = |i: usize| percent(at(i).pelvis.y - address.pelvis.y);
-    let head_moved = |i: usize| percent(at(i).head.distance(address.head));
     let arm = lead.arm();
-    let elbow_bend = |i: usize| {
-        let a = at(i).arms[arm];
-        angle_between(a.elbow - a.shoulder, a.wrist - a.elbow)
+    let curve = |name, unit, value: &dyn Fn(&FrameFeatures) -> f64| Curve {
+        name,
+        unit,
+        values: frames.iter().map(value).collect(),
     };
-    let wrist_hinge = |i: usize| {
-        let a = at(i).arms[arm];
-        angle_between(a.wrist - a.elbow, a.hand - a.wrist)
-    };
-    let stretch = (events.top..=events.impact)
-        .map(x_factor)
+    let pelvis_turn = |f: &FrameFeatures| trail * (f.pelvis_turn - address.pelvis_turn);
+    let thorax_turn = |f: &FrameFeatures| trail * (f.thorax_turn - address.thorax_turn);
+    [
+        curve("pelvis_turn", "deg", &pelvis_turn),
+        curve("thorax_turn", "deg", &thorax_turn),
+        curve("x_factor", "deg", &|f| thorax_turn(f) - pelvis_turn(f)),
+        curve("pelvis_toward_target", "% height", &|f| {
+            percent((f.pelvis - address.pelvis).dot(target))
+        }),
+        curve("pelvis_lift", "% height", &|f| {
+            percent(f.pelvis.y - address.pelvis.y)
+        }),
+        curve("head_movement", "% height", &|f| {
+            percent(f.head.distance(address.head))
+        }),
+        curve("spine_bend", "deg", &|f| f.spine_bend),
+        curve("lead_elbow_bend", "deg", &|f| {
+            let a = f.arms[arm];
+            angle_between(a.elbow - a.shoulder, a.wrist - a.elbow)
+        }),
+        curve("lead_wrist_hinge", "deg", &|f| {
+            let a = f.arms[arm];
+            angle_between(a.wrist - a.elbow, a.hand - a.wrist)
+        }),
+    ]
+}
+
+/// Every metric of one swing, in a fixed order (the same names for every swing): the
+/// [`curves`] read at the events, the X-factor's stretch, the tempo and the kinematic sequence.
+pub fn metrics(features: &Features, events: &Events, lead: Lead) -> Vec<Metric> {
+    let [pelvis_turn, thorax_turn, x_factor, toward_target, lift, head, spine, elbow, wrist] =
+        curves(features, events, lead).map(|curve| curve.values);
+    let (address, top, impact) = (events.address, events.top, events.impact);
+    let stretch = x_factor[top..=impact]
+        .iter()
+        .copied()
         .fold(f64::MIN, f64::max)
-        - x_factor(events.top);
-    let head_max = (events.address..=events.impact)
-        .map(head_moved)
-        .fold(0.0, f64::max);
+        - x_factor[top];
+    let head_max = head[address..=impact].iter().copied().fold(0.0, f64::max);
     let tempo = Tempo::of(features, events);
-    let (top, impact) = (events.top, events.impact);
     let mut out = vec![
         ("tempo_backswing", tempo.backswing_s, "s"),
         ("tempo_downswing", tempo.downswing_s, "s"),
         ("tempo_ratio", tempo.ratio, "ratio"),
-        ("pelvis_turn_top", pelvis_turn(top), "deg"),
-        ("pelvis_turn_impact", pelvis_turn(impact), "deg"),
-        ("thorax_turn_top", thorax_turn(top), "deg"),
-        ("thorax_turn_impact", thorax_turn(impact), "deg"),
-        ("x_factor_top", x_factor(top), "deg"),
+        ("pelvis_turn_top", pelvis_turn[top], "deg"),
+        ("pelvis_turn_impact", pelvis_turn[impact], "deg"),
+        ("thorax_turn_top", thorax_turn[top], "deg"),
+        ("thorax_turn_impact", thorax_turn[impact], "deg"),
+        ("x_factor_top", x_factor[top], "deg"),
         ("x_factor_stretch", stretch, "deg"),
-        ("pelvis_sway_top", toward_target(top), "% height"),
-        ("pelvis_slide_impact", toward_target(impact), "% height"),
-        ("pelvis_lift_top", lift(top), "% height"),
-        ("pelvis_lift_impact", lift(impact), "% height"),
-        ("head_movement_top", head_moved(top), "% height"),
-        ("head_movement_impact", head_moved(impact), "% height"),
+        ("pelvis_sway_top", toward_target[top], "% height"),
+        ("pelvis_slide_impact", toward_target[impact], "% height"),
+        ("pelvis_lift_top", lift[top], "% height"),
+        ("pelvis_lift_impact", lift[impact], "% height"),
+        ("head_movement_top", head[top], "% height"),
+        ("head_movement_impact", head[impact], "% height"),
         ("head_movement_max", head_max, "% height"),
-        ("spine_bend_address", address.spine_bend, "deg"),
-        ("lead_elbow_bend_top", elbow_bend(top), "deg"),
-        ("lead_elbow_bend_impact", elbow_bend(impact), "deg"),
-        ("lead_wrist_hinge_top", wrist_hinge(top), "deg"),
-        ("lead_wrist_hinge_impact", wrist_hinge(impact), "deg"),
+        ("spine_bend_address", spine[address], "deg"),
+        ("lead_elbow_bend_top", elbow[top], "deg"),
+        ("lead_elbow_bend_impact", elbow[impact], "deg"),
+        ("lead_wrist_hinge_top", wrist[top], "deg"),
+        ("lead_wrist_hinge_impact", wrist[impact], "deg"),
     ]
     .into_iter()
     .map(|(name, value, unit)| Metric {

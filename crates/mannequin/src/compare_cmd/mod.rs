@@ -1,9 +1,12 @@
 //! `mannequin compare TRAINEE EXPERT`: both motions on the trainee's body, their swing events,
 //! the alignment through the events, per joint and axis deviations, tempo and metrics, written
-//! to `DIR/comparison.json`.
+//! to `DIR/comparison.json`, and `DIR/report.html` to read them in a browser.
+
+mod heat_map;
+mod page;
 
 use crate::motion::load_motion;
-use crate::output::{check_free, write_file, Existing};
+use crate::output::{check_free, Existing, Written};
 use animation::clip_file::articulation_name;
 use animation::Clip;
 use anyhow::{bail, Context as _};
@@ -41,6 +44,13 @@ pub struct CompareArgs {
     /// Replace the files of an earlier comparison in DIR.
     #[arg(long)]
     pub overwrite: bool,
+    /// Open the report in the browser when it is written ($BROWSER, else xdg-open).
+    #[arg(long)]
+    pub open: bool,
+    /// Use this Vulkan device for the report's picture (index or part of its name; also
+    /// MANNEQUIN_DEVICE).
+    #[arg(long, value_name = "DEVICE")]
+    pub device: Option<String>,
 }
 
 /// One side of the comparison, measured on the trainee's body.
@@ -54,9 +64,11 @@ struct Side {
 
 pub fn run(args: CompareArgs) -> anyhow::Result<()> {
     let json_path = args.out.join("comparison.json");
-    // The folder may not exist yet (it is made at the end); the file name is checked now.
+    let html_path = args.out.join("report.html");
+    // The folder may not exist yet (it is made at the end); the file names are checked now.
     let existing = Existing::replaced_if(args.overwrite);
     check_free(&json_path, existing)?;
+    check_free(&html_path, existing)?;
     let trainee_body = body_of(args.trainee_body.as_deref())?;
     let expert_body = body_of(args.expert_body.as_deref())?;
     let trainee = side(
@@ -127,6 +139,11 @@ pub fn run(args: CompareArgs) -> anyhow::Result<()> {
             json!({"trainee": t.value, "expert": e.value, "unit": t.unit}),
         );
     }
+    let part_deviations = page::part_deviations(&deviations);
+    let parts: Map<String, Value> = Part::ALL
+        .into_iter()
+        .map(|p| (p.name().to_string(), json!(part_deviations[p.index()])))
+        .collect();
     let report = json!({
         "trainee": describe(&args.trainee, &trainee),
         "expert": describe(&args.expert, &expert),
@@ -135,19 +152,66 @@ pub fn run(args: CompareArgs) -> anyhow::Result<()> {
         "tempo": {"trainee": tempo_json(&trainee), "expert": tempo_json(&expert)},
         "alignment": {"distance_deg": alignment.distance(), "window": args.window},
         "joints": joints,
+        "parts_rms_deg": parts,
         "metrics": metrics,
         "kinematic_sequence": {
             "trainee": sequence_json(&trainee),
             "expert": sequence_json(&expert),
         },
     });
+    let heat_map = heat_map::draw(
+        &trainee_body,
+        &trainee.clip,
+        trainee.events.top,
+        "top",
+        &part_deviations,
+        args.device.clone(),
+    )
+    .map_err(|e| {
+        tracing::warn!("the report goes without its picture: {e:#}");
+        format!("{e:#}")
+    });
+    let page = crate::report::page(&page::report(page::Inputs {
+        trainee: &trainee,
+        expert: &expert,
+        trainee_file: args.trainee.display().to_string(),
+        expert_file: args.expert.display().to_string(),
+        map: &alignment.frame_map(),
+        deviations: &deviations,
+        heat_map,
+    }))
+    .map_err(|e| anyhow::anyhow!("drawing the report's charts: {e}"))?;
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("creating {}", args.out.display()))?;
     let mut text = serde_json::to_string_pretty(&report)?;
     text.push('\n');
-    write_file(&json_path, text.as_bytes(), existing)?;
+    let mut written = Written::default();
+    written.write(&json_path, text.as_bytes(), existing)?;
+    written.write(&html_path, page.as_bytes(), existing)?;
+    written.keep();
     println!("{}", json_path.display());
+    println!("{}", html_path.display());
+    if args.open {
+        open_in_browser(&html_path);
+    }
     Ok(())
+}
+
+/// Shows the report in the user's browser: `$BROWSER` if set, else the desktop's opener. Not
+/// waited for; a failure is only a warning (the report is written either way).
+fn open_in_browser(page: &Path) {
+    let opener = std::env::var_os("BROWSER").unwrap_or_else(|| "xdg-open".into());
+    if let Err(e) = std::process::Command::new(&opener)
+        .arg(page)
+        .stdin(std::process::Stdio::null())
+        .spawn()
+    {
+        tracing::warn!(
+            "could not open {} with {}: {e}; open it in a browser by hand",
+            page.display(),
+            opener.to_string_lossy()
+        );
+    }
 }
 
 fn body_of(profile: Option<&Path>) -> anyhow::Result<Body> {
