@@ -13,12 +13,16 @@
 //! # Meshes
 //!
 //! - [`mannequin_mesh`]: the boxes and spheres of today's look, each rigidly bound to its part.
+//! - [`skin_mesh`]: a smooth closed skin over the whole body, blended across the joints.
 
 mod mannequin;
 mod mesh;
+mod solid;
+mod surface;
 
 pub use mannequin::mannequin_mesh;
 pub use mesh::{bind_pose, SkinnedMesh, JOINT_COUNT};
+pub use surface::skin_mesh;
 
 #[cfg(test)]
 mod test_support;
