@@ -462,13 +462,13 @@ mod tests {
     #[test]
     fn normals_point_out_of_the_surface() {
         let (_, mesh) = default_skin();
-        // Against each triangle's own normal: smooth normals lean, but never turn inward.
+        // Against each triangle's own normal: smooth normals lean, and only the odd sliver's turns.
         let mut against = 0;
         for triangle in mesh.indices.chunks_exact(3) {
             let [a, b, c] = [0, 1, 2].map(|k| Vec3::from(mesh.positions[triangle[k] as usize]));
             let face = (b - a).cross(c - a);
-            for k in 0..3 {
-                if Vec3::from(mesh.normals[triangle[k] as usize]).dot(face) < 0.0 {
+            for &v in triangle {
+                if Vec3::from(mesh.normals[v as usize]).dot(face) < 0.0 {
                     against += 1;
                 }
             }
