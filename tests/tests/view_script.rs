@@ -687,3 +687,153 @@ fn outputs_are_checked_before_the_window_opens() {
     let text = std::fs::read_to_string(dir.path().join("old.json")).unwrap();
     assert!(text.contains("frames_presented"), "{text}");
 }
+
+/// The expert as a ghost (`--ghost`): drawn over the trainee and beside it, hidden and shown,
+/// the trainee coloured by deviation, the swing's events jumped to; bad commands refused.
+#[test]
+fn an_experts_swing_plays_as_a_ghost_through_the_events() {
+    let (Some(trainee), Some(expert)) = (
+        e2e::fixture("mocap/cmu-64_04-golf-swing.bvh"),
+        e2e::fixture("mocap/cmu-64_01-golf-swing-daz-skeleton.bvh"),
+    ) else {
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let script = write_script(
+        dir.path(),
+        "stereo mode mono
+event top
+wait 2
+screenshot over.png
+ghost off
+wait 2
+screenshot alone.png
+ghost on
+ghost beside on
+wait 2
+screenshot beside.png
+ghost beside off
+deviation on
+wait 2
+screenshot heat.png
+event impact
+wait 2
+screenshot impact.png
+event nowhere
+",
+    );
+    let (stats, stderr) = view_ok(
+        &[
+            "--motion",
+            trainee.to_str().unwrap(),
+            "--ghost",
+            expert.to_str().unwrap(),
+            "--script",
+            &script,
+            "--exit-after-frames",
+            "30",
+        ],
+        dir.path(),
+    );
+    let errors = stats["script_errors"].as_array().unwrap();
+    assert_eq!(errors.len(), 1, "only `event nowhere` is refused: {stats}");
+    assert!(stderr.contains("`event` expects an event"), "{stderr}");
+    let shot = |name: &str| read_png(&dir.path().join(name));
+    let (over, alone, beside, heat, impact) = (
+        shot("over.png"),
+        shot("alone.png"),
+        shot("beside.png"),
+        shot("heat.png"),
+        shot("impact.png"),
+    );
+    assert!(difference(&over, &alone) > 0.005, "the ghost is drawn");
+    assert!(difference(&over, &beside) > 0.005, "beside is elsewhere");
+    assert!(difference(&over, &heat) > 0.002, "the deviation colours");
+    assert!(difference(&heat, &impact) > 0.005, "impact is another pose");
+    // Beside, the ghost takes the space to the trainee's right that is empty without it.
+    let right_half = |image: &view_support::Image| {
+        let mut copy = image.pixels.clone();
+        for row in copy.chunks_exact_mut(image.width as usize * 4) {
+            row[..image.width as usize * 2].fill(0);
+        }
+        view_support::Image {
+            pixels: copy,
+            ..*image
+        }
+    };
+    assert!(difference(&right_half(&alone), &right_half(&beside)) > 0.005);
+}
+
+/// A swing as its own ghost lines up with itself at every frame: the ghost (drawn a little
+/// thinner) stays hidden inside the trainee, at an event and between two.
+#[test]
+fn a_swing_as_its_own_ghost_is_hidden_inside_it() {
+    let Some(swing) = e2e::fixture("mocap/cmu-64_04-golf-swing.bvh") else {
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let script = write_script(
+        dir.path(),
+        "stereo mode mono
+event mid_downswing
+step 3
+wait 2
+screenshot with.png
+ghost off
+wait 2
+screenshot without.png
+ghost on
+ghost beside on
+wait 2
+screenshot beside.png
+",
+    );
+    let swing = swing.to_str().unwrap();
+    view_ok(
+        &[
+            "--motion",
+            swing,
+            "--ghost",
+            swing,
+            "--script",
+            &script,
+            "--exit-after-frames",
+            "16",
+        ],
+        dir.path(),
+    );
+    let with = read_png(&dir.path().join("with.png"));
+    let without = read_png(&dir.path().join("without.png"));
+    assert!(
+        difference(&with, &without) < 0.0005,
+        "{}",
+        difference(&with, &without)
+    );
+}
+
+/// A ghost needs the trainee's swing from a file, and its commands need a ghost.
+#[test]
+fn ghost_commands_without_a_swing_are_refused() {
+    let Some(swing) = e2e::fixture("mocap/cmu-64_04-golf-swing.bvh") else {
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let script = write_script(
+        dir.path(),
+        &format!("event top\ndeviation on\nghost load {}\n", swing.display()),
+    );
+    let (stats, _) = view_ok(
+        &["--script", &script, "--exit-after-frames", "8"],
+        dir.path(),
+    );
+    let messages: Vec<&str> = stats["script_errors"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|e| e["message"].as_str().unwrap())
+        .collect();
+    assert_eq!(messages.len(), 3, "{messages:?}");
+    assert!(messages[0].contains("no ghost"), "{messages:?}");
+    assert!(messages[1].contains("no ghost"), "{messages:?}");
+    assert!(messages[2].contains("open it first"), "{messages:?}");
+}

@@ -136,6 +136,11 @@ impl Motion {
         Ok(())
     }
 
+    /// The motion file being played, if it came from one.
+    pub fn file(&self) -> Option<&Path> {
+        self.file.as_ref().map(|(path, _)| path.as_path())
+    }
+
     /// Another person (or new sizes): a capture from a file is retargeted onto the new body, so
     /// its travel and floor contact fit it.
     pub fn set_profile(&mut self, profile: Profile) -> anyhow::Result<()> {

@@ -75,17 +75,7 @@ pub fn painted_body_scene(
     let scale = stature / SEED_STATURE;
     let floor = Floor::default();
     Scene {
-        primitives: body
-            .place_primitives(posed)
-            .map(|p| {
-                let shape = shape(p.shape);
-                Primitive {
-                    shape,
-                    transform: p.transform.into(),
-                    color: paint(p.part, shape),
-                }
-            })
-            .collect(),
+        primitives: body_primitives(body, posed, paint).collect(),
         floor: Some(Floor {
             half_extent: floor.half_extent * scale,
             checker: floor.checker * scale,
@@ -94,6 +84,22 @@ pub fn painted_body_scene(
         }),
         ..Scene::default()
     }
+}
+
+/// The body's boxes and spheres where `posed` places them, each in the colour `paint` gives.
+pub fn body_primitives<'a>(
+    body: &'a Body,
+    posed: &'a PosedBody,
+    paint: impl Fn(Part, Shape) -> [f32; 4] + 'a,
+) -> impl Iterator<Item = Primitive> + 'a {
+    body.place_primitives(posed).map(move |p| {
+        let shape = shape(p.shape);
+        Primitive {
+            shape,
+            transform: p.transform.into(),
+            color: paint(p.part, shape),
+        }
+    })
 }
 
 /// The range of `joint` about `axis` drawn where the body stands in `pose`: the path its part

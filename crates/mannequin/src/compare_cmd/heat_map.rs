@@ -7,7 +7,7 @@ use glam::Vec3;
 use render::{Context, ContextOptions, OffscreenOptions, OffscreenRenderer, Output, StereoCamera};
 
 use crate::output::encode_png;
-use crate::report::{heat_color, HeatMap};
+use crate::report::{heat_color_linear, HeatMap};
 use crate::scene::{default_camera, painted_body_scene};
 
 /// Each view's size in pixels.
@@ -29,10 +29,8 @@ pub fn draw(
 ) -> anyhow::Result<HeatMap> {
     let largest = part_deviations.iter().copied().fold(0.0, f64::max);
     let scale_max_deg = largest.clamp(SCALE_FLOOR_DEG, SCALE_CAP_DEG);
-    let colors: [[f32; 4]; PART_COUNT] = std::array::from_fn(|part| {
-        let [r, g, b] = heat_color(part_deviations[part] / scale_max_deg).map(linear);
-        [r, g, b, 1.0]
-    });
+    let colors: [[f32; 4]; PART_COUNT] =
+        std::array::from_fn(|part| heat_color_linear(part_deviations[part] / scale_max_deg));
     let rate = clip.frame_rate.unwrap_or(1);
     let mut posed = PosedBody::default();
     body.pose_into_grounded(
@@ -92,16 +90,6 @@ fn side_by_side(left: &[u8], right: &[u8], width: usize) -> Vec<u8> {
         .collect()
 }
 
-/// An 8-bit sRGB channel as the renderer's linear value.
-fn linear(channel: u8) -> f32 {
-    let c = f32::from(channel) / 255.0;
-    if c <= 0.04045 {
-        c / 12.92
-    } else {
-        ((c + 0.055) / 1.055).powf(2.4)
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -115,12 +103,5 @@ mod tests {
             side_by_side(&left, &right, 1),
             [1, 1, 1, 1, 3, 3, 3, 3, 2, 2, 2, 2, 4, 4, 4, 4]
         );
-    }
-
-    #[test]
-    fn srgb_to_linear_keeps_black_white_and_the_midpoint() {
-        assert_eq!(linear(0), 0.0);
-        assert!((linear(255) - 1.0).abs() < 1e-6);
-        assert!((linear(188) - 0.5).abs() < 0.01);
     }
 }

@@ -2,18 +2,19 @@
 //! the alignment through the events, per joint and axis deviations, tempo and metrics, written
 //! to `DIR/comparison.json`, and `DIR/report.html` to read them in a browser.
 
+mod analysis;
 mod heat_map;
 mod page;
 
-use crate::motion::load_motion;
+pub use analysis::{Analysis, Side, Sources};
+pub use page::part_deviations;
+
 use crate::output::{check_free, Existing, Written};
 use animation::clip_file::articulation_name;
-use animation::Clip;
-use anyhow::{bail, Context as _};
-use body::{Axis, Body, Part, Profile, PART_COUNT};
+use anyhow::Context as _;
+use body::{Axis, Body, Part, Profile};
 use serde_json::{json, Map, Value};
 use std::path::{Path, PathBuf};
-use swing::{Anchor, Difference, DtwOptions, Events, Features, Series};
 
 #[derive(clap::Args)]
 pub struct CompareArgs {
@@ -53,15 +54,6 @@ pub struct CompareArgs {
     pub device: Option<String>,
 }
 
-/// One side of the comparison, measured on the trainee's body.
-struct Side {
-    clip: Clip,
-    features: Features,
-    events: Events,
-    lead: swing::Lead,
-    angles: Vec<f64>,
-}
-
 pub fn run(args: CompareArgs) -> anyhow::Result<()> {
     let json_path = args.out.join("comparison.json");
     let html_path = args.out.join("report.html");
@@ -71,51 +63,22 @@ pub fn run(args: CompareArgs) -> anyhow::Result<()> {
     check_free(&html_path, existing)?;
     let trainee_body = body_of(args.trainee_body.as_deref())?;
     let expert_body = body_of(args.expert_body.as_deref())?;
-    let trainee = side(
-        &args.trainee,
+    let Analysis {
+        trainee,
+        expert,
+        map,
+        distance,
+        deviations,
+    } = Analysis::new(
+        Sources {
+            trainee: &args.trainee,
+            expert: &args.expert,
+            trainee_events: args.events_trainee.as_deref(),
+            expert_events: args.events_expert.as_deref(),
+        },
         &trainee_body,
-        &trainee_body,
-        args.events_trainee.as_deref(),
-    )?;
-    let expert = side(
-        &args.expert,
         &expert_body,
-        &trainee_body,
-        args.events_expert.as_deref(),
-    )?;
-    if trainee.features.frame_rate != expert.features.frame_rate {
-        bail!(
-            "{} is at {} Hz and {} at {} Hz; compare motions captured at the same rate",
-            args.trainee.display(),
-            trainee.features.frame_rate,
-            args.expert.display(),
-            expert.features.frame_rate
-        );
-    }
-    let dims = PART_COUNT * 3;
-    let trainee_series = Series::new(&trainee.angles, dims)?;
-    let expert_series = Series::new(&expert.angles, dims)?;
-    let anchors: Vec<Anchor> = trainee
-        .events
-        .named()
-        .iter()
-        .zip(expert.events.named())
-        .map(|(&(_, t), (_, e))| Anchor {
-            trainee: t,
-            expert: e,
-        })
-        .collect();
-    let options = DtwOptions {
-        window: args.window.map(|w| w as usize),
-        derivative: false,
-    };
-    let alignment = swing::align_ignoring_offsets(trainee_series, expert_series, &anchors, options)
-        .context("aligning the trainee with the expert")?;
-    let deviations = swing::deviations(
-        trainee_series,
-        expert_series,
-        &alignment.frame_map(),
-        Difference::Degrees,
+        args.window.map(|w| w as usize),
     )?;
     let mut joints = Map::new();
     for part in Part::ALL {
@@ -150,7 +113,7 @@ pub fn run(args: CompareArgs) -> anyhow::Result<()> {
         "events": {"trainee": events_json(&trainee), "expert": events_json(&expert)},
         "event_times_s": {"trainee": event_times(&trainee), "expert": event_times(&expert)},
         "tempo": {"trainee": tempo_json(&trainee), "expert": tempo_json(&expert)},
-        "alignment": {"distance_deg": alignment.distance(), "window": args.window},
+        "alignment": {"distance_deg": distance, "window": args.window},
         "joints": joints,
         "parts_rms_deg": parts,
         "metrics": metrics,
@@ -176,7 +139,7 @@ pub fn run(args: CompareArgs) -> anyhow::Result<()> {
         expert: &expert,
         trainee_file: args.trainee.display().to_string(),
         expert_file: args.expert.display().to_string(),
-        map: &alignment.frame_map(),
+        map: &map,
         deviations: &deviations,
         heat_map,
     }))
@@ -220,45 +183,6 @@ fn body_of(profile: Option<&Path>) -> anyhow::Result<Body> {
         None => Profile::default(),
     };
     Ok(Body::new(profile.size))
-}
-
-/// Loads a motion made on `own` body, puts it on `target` (root travel scaled by their
-/// heights; angles carry over as they are), measures it and finds or reads its events.
-fn side(path: &Path, own: &Body, target: &Body, events: Option<&Path>) -> anyhow::Result<Side> {
-    let mut clip = load_motion(path, None, own)?;
-    let scale = target.standing_height() / own.standing_height();
-    for key in &mut clip.keys {
-        key.pose.translation *= scale;
-    }
-    let features = Features::measure(&clip, target)
-        .with_context(|| format!("{}: measuring the swing", path.display()))?;
-    let events = match events {
-        Some(file) => Events::load(file, features.len())?,
-        None => Events::detect(&features).with_context(|| {
-            format!(
-                "{}: finding the swing events (set them with --events-trainee/--events-expert)",
-                path.display()
-            )
-        })?,
-    };
-    let lead = swing::lead_side(&features, events.address, events.top);
-    let rate = features.frame_rate;
-    let angles = (0..features.len() as u64)
-        .flat_map(|frame| {
-            let pose = clip.sample_frame(frame, rate);
-            pose.rotations
-                .into_iter()
-                .flat_map(|r| r.to_array().map(f64::from))
-                .collect::<Vec<_>>()
-        })
-        .collect();
-    Ok(Side {
-        clip,
-        features,
-        events,
-        lead,
-        angles,
-    })
 }
 
 fn describe(path: &Path, side: &Side) -> Value {

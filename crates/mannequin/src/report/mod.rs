@@ -118,9 +118,37 @@ pub fn heat_color(fraction: f64) -> [u8; 3] {
     [0, 1, 2].map(|i| (from[i] + (to[i] - from[i]) * s).round() as u8)
 }
 
+/// [`heat_color`] as the renderer takes colours: linear RGBA, opaque.
+pub fn heat_color_linear(fraction: f64) -> [f32; 4] {
+    let [r, g, b] = heat_color(fraction).map(|channel| {
+        let c = f32::from(channel) / 255.0;
+        if c <= 0.04045 {
+            c / 12.92
+        } else {
+            ((c + 0.055) / 1.055).powf(2.4)
+        }
+    });
+    [r, g, b, 1.0]
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_linear_heat_colour_keeps_black_white_and_the_midpoint() {
+        let [r, g, b, a] = heat_color_linear(0.0);
+        let [sr, sg, sb] = heat_color(0.0);
+        assert_eq!(a, 1.0);
+        // sRGB 188 is linear 0.5; darker stays darker.
+        for (linear, srgb) in [(r, sr), (g, sg), (b, sb)] {
+            assert_eq!(linear < 0.5, srgb < 188, "{linear} vs {srgb}");
+        }
+        assert!(
+            (heat_color_linear(1.0)[0] - 0.6795).abs() < 1e-3,
+            "sRGB 215 is linear 0.6795"
+        );
+    }
 
     #[test]
     fn the_heat_scale_runs_from_blue_to_red_and_holds_at_its_ends() {

@@ -10,7 +10,7 @@ use std::time::Instant;
 use animation::check_limits;
 use animation::{Clip, SeedWalk};
 use anyhow::Context as _;
-use body::{Axis, BodySize, Joint, JointLimits, Measure, Part, PosedBody, Profile};
+use body::{Axis, Body, BodySize, Joint, JointLimits, Measure, Part, PosedBody, Profile};
 use render::present::letter;
 use render::swapchain::PresentMode;
 use render::{DepthRange, Scene, Screen, StereoCamera};
@@ -24,8 +24,9 @@ use winit::window::{Fullscreen, Window, WindowId};
 
 use super::command::{Command, StereoMode, Switch};
 use super::controls::Controls;
+use super::ghost::Ghost;
 use super::gpu::{FrameRequest, UiFrame, WindowGpu};
-use super::menu::{shortcut, Menus, Person, Shortcut, Timeline};
+use super::menu::{shortcut, GhostMenu, Menus, Person, Shortcut, Timeline};
 use super::publish::{Publisher, Refresh};
 use super::script::Script;
 use super::stats::{CpuTimes, FramePhases, RunFacts, ScriptError, Stats};
@@ -33,7 +34,11 @@ use super::ViewArgs;
 use crate::motion::Motion;
 use crate::output::{check_target, write_file, Existing};
 use crate::people::{same_name, Library, Saved};
-use crate::scene::{default_camera, range_arc, tinted_body_scene};
+use crate::scene::{default_camera, painted_body_scene, range_arc, tinted_body_scene};
+
+/// What the ghost's commands say without one.
+const NO_GHOST: &str =
+    "no ghost: open an expert's swing with File › Compare with… (ghost load FILE)";
 
 /// Below this, frame-sequential stereo flickers (60 Hz per eye is the floor).
 const MIN_STEREO_REFRESH_HZ: f64 = 100.0;
@@ -77,6 +82,11 @@ struct App {
     violations: usize,
     /// The range `limit show` asked to draw.
     shown_range: Option<(Joint, Axis)>,
+    /// An expert's swing played beside the trainee's (`--ghost`, `ghost load`).
+    ghost: Option<Ghost>,
+    /// The body the ghost's motion was made on.
+    ghost_body: Body,
+    ghost_posed: PosedBody,
     /// The menus as last drawn, reused until input, a command or egui asks for a new layout.
     ui: Option<UiFrame>,
     ui_dirty: bool,
@@ -139,6 +149,14 @@ impl App {
             .refresh_log
             .clone()
             .map(|_| spawn_refresh_log(publisher.subscribe()));
+        let ghost_body = match &args.ghost_body {
+            Some(path) => Body::new(Profile::load(path)?.size),
+            None => Body::new(BodySize::default()),
+        };
+        let ghost = match &args.ghost {
+            Some(expert) => Some(load_ghost(&motion, expert, &ghost_body)?),
+            None => None,
+        };
         Ok(App {
             args,
             motion,
@@ -153,6 +171,9 @@ impl App {
             library,
             violations,
             shown_range: None,
+            ghost,
+            ghost_body,
+            ghost_posed: PosedBody::default(),
             screenshot_line: None,
             running_line: None,
             ui: None,
@@ -366,6 +387,11 @@ impl App {
                     violations: self.violations,
                 },
                 timeline,
+                self.ghost.as_ref().map(|ghost| GhostMenu {
+                    shown: ghost.shown,
+                    heat_shown: ghost.heat_shown,
+                    beside: ghost.beside,
+                }),
                 &mut self.pending,
             );
             self.ui = Some(ui);
@@ -425,8 +451,21 @@ impl App {
         self.motion.place(&pose, &mut self.posed);
         self.view_centre = self.motion.view_centre(&self.posed);
         let tinted: Vec<Part> = limits.violated_by(&sampled).map(Joint::child).collect();
-        let mut scene =
-            tinted_body_scene(&self.motion.body, &self.posed, self.view_centre, &tinted);
+        let (body, posed, centre) = (&self.motion.body, &self.posed, self.view_centre);
+        let mut scene = match self.ghost.as_ref().filter(|ghost| ghost.heat_shown) {
+            Some(ghost) => painted_body_scene(body, posed, centre, |part, _| ghost.heat(part)),
+            None => tinted_body_scene(body, posed, centre, &tinted),
+        };
+        if let Some(ghost) = self.ghost.as_ref().filter(|ghost| ghost.shown) {
+            ghost.pose(
+                &self.motion.body,
+                self.controls.frame,
+                &mut self.ghost_posed,
+            );
+            scene
+                .primitives
+                .extend(ghost.primitives(&self.motion.body, &self.ghost_posed));
+        }
         if let Some((joint, axis)) = self.menus.focused_range().or(self.shown_range) {
             let range = limits.get(joint).range(axis);
             scene.primitives.extend(range_arc(
@@ -616,6 +655,28 @@ impl App {
             Command::MotionLoad(path) => {
                 self.motion.load_file(&path, self.controls.frames)?;
                 self.rewind();
+                self.drop_ghost("a new motion");
+            }
+            Command::GhostLoad(path) => {
+                self.ghost = Some(load_ghost(&self.motion, &path, &self.ghost_body)?);
+            }
+            Command::Ghost(switch) => {
+                let ghost = self.ghost.as_mut().context(NO_GHOST)?;
+                ghost.shown = switch.applied_to(ghost.shown);
+            }
+            Command::GhostBeside(switch) => {
+                let ghost = self.ghost.as_mut().context(NO_GHOST)?;
+                ghost.beside = switch.applied_to(ghost.beside);
+            }
+            Command::DeviationColors(switch) => {
+                let ghost = self.ghost.as_mut().context(NO_GHOST)?;
+                ghost.heat_shown = switch.applied_to(ghost.heat_shown);
+            }
+            Command::Event(name) => {
+                let frame = self.ghost.as_ref().context(NO_GHOST)?.event_frame(&name)?;
+                let rate = self.motion.clip.frame_rate;
+                let frames = frame as i64 - self.controls.frame as i64;
+                self.controls.step(frames, self.cycle_frames(), rate);
             }
             Command::StepFrames(frames) => {
                 let rate = self.motion.clip.frame_rate;
@@ -667,7 +728,18 @@ impl App {
         self.motion.set_profile(profile)?;
         self.pairs_shown = self.pairs_shown.min(1);
         self.count_violations();
+        // Both swings go on the new body, aligned again.
+        if let Some(ghost) = &self.ghost {
+            let reloaded = load_ghost(&self.motion, ghost.file(), &self.ghost_body)?;
+            self.ghost = Some(reloaded.shown_as(ghost));
+        }
         Ok(())
+    }
+
+    fn drop_ghost(&mut self, why: &str) {
+        if let Some(ghost) = self.ghost.take() {
+            tracing::info!("{why}: the ghost {} is put away", ghost.file().display());
+        }
     }
 
     fn set_limits(&mut self, limits: JointLimits) {
@@ -681,6 +753,7 @@ impl App {
     }
 
     fn set_clip(&mut self, clip: Clip, path: &Path) -> anyhow::Result<()> {
+        self.drop_ghost("a new motion");
         let rate = clip.frame_rate.unwrap_or(self.controls.frames);
         crate::motion::check_length(&clip, &path.display().to_string(), rate)?;
         if let Some(gap) = clip.closure_gap() {
@@ -767,6 +840,7 @@ fn draw_menus(
     controls: &Controls,
     person: &Person<'_>,
     timeline: Timeline,
+    ghost: Option<GhostMenu>,
     pending: &mut Vec<Command>,
 ) -> (UiFrame, Option<std::time::Duration>) {
     let input = windowed.egui.take_egui_input(&windowed.window);
@@ -777,7 +851,7 @@ fn draw_menus(
     };
     let context = windowed.egui.egui_ctx().clone();
     let output = context.run_ui(input, |ui| {
-        pending.extend(menus.show(ui, controls, person, timeline, eye_order))
+        pending.extend(menus.show(ui, controls, person, timeline, ghost, eye_order))
     });
     windowed
         .egui
@@ -863,6 +937,15 @@ fn spawn_refresh_log(
         }
         Ok(text)
     })
+}
+
+/// The expert's swing in `expert` as a ghost beside the trainee's swing that `motion` plays.
+fn load_ghost(motion: &Motion, expert: &Path, expert_body: &Body) -> anyhow::Result<Ghost> {
+    let trainee = motion.file().context(
+        "a ghost is compared with the trainee's swing: open it first (--motion, File › Open motion)",
+    )?;
+    Ghost::load(trainee, expert, &motion.body, expert_body)
+        .with_context(|| format!("comparing {} with {}", trainee.display(), expert.display()))
 }
 
 fn file_stem(path: &Path) -> String {

@@ -128,6 +128,16 @@ pub enum Command {
     ClipLoad(PathBuf),
     /// Any motion file (BVH, clip, data.txt), told by content.
     MotionLoad(PathBuf),
+    /// `ghost load FILE`: an expert's swing, aligned to the trainee's, as a ghost.
+    GhostLoad(PathBuf),
+    /// `ghost on|off|toggle`: show or hide the ghost.
+    Ghost(Switch),
+    /// `ghost beside on|off|toggle`: the ghost beside the trainee, or over it.
+    GhostBeside(Switch),
+    /// `deviation on|off|toggle`: the trainee's parts coloured by their deviation.
+    DeviationColors(Switch),
+    /// `event NAME`: to the trainee's swing event (address, top, impact…), paused.
+    Event(String),
     /// `step N`: N frames forward (negative: back), then paused.
     StepFrames(i64),
     /// `seek SECONDS`: the time slider.
@@ -162,7 +172,7 @@ zoom in|out, stereo on|off|toggle, stereo mode frame-sequential|anaglyph|sbs|mon
 stereo balance +|-, swap-eyes, size <measure> <value>, size restore, name TEXT, body load|save FILE, \
 person load NAME, person save, person replace, person rename OLD -> NEW, person delete NAME, \
 limit JOINT x|y|z MIN MAX, limit JOINT clamped on|off, limit restore, limit show JOINT x|y|z|off, data load FILE, \
-clip load FILE, motion load FILE, play, pause, step N, seek SECONDS, speed X, wait N, screenshot FILE.png, resize W H, fullscreen on|off|toggle, quit";
+clip load FILE, motion load FILE, ghost load FILE, ghost on|off|toggle, ghost beside on|off|toggle, deviation on|off|toggle, event NAME, play, pause, step N, seek SECONDS, speed X, wait N, screenshot FILE.png, resize W H, fullscreen on|off|toggle, quit";
 
 impl Command {
     /// Parses one command; words are separated by whitespace, file names are the rest of the line.
@@ -290,6 +300,21 @@ impl Command {
             ["data", "load", ..] => rest_path(2, "load FILE").map(Command::DataLoad),
             ["clip", "load", ..] => rest_path(2, "load FILE").map(Command::ClipLoad),
             ["motion", "load", ..] => rest_path(2, "load FILE").map(Command::MotionLoad),
+            ["ghost", "load", ..] => rest_path(2, "load FILE or on|off|toggle").map(Command::GhostLoad),
+            ["ghost", "beside", switch] => parse_switch(switch)
+                .map(Command::GhostBeside)
+                .ok_or_else(|| bad("beside on, off or toggle")),
+            ["ghost", switch] => parse_switch(switch)
+                .map(Command::Ghost)
+                .ok_or_else(|| bad("load FILE, on, off, toggle or beside")),
+            ["deviation", switch] => parse_switch(switch)
+                .map(Command::DeviationColors)
+                .ok_or_else(|| bad("on, off or toggle")),
+            ["event", name] => swing::EVENT_NAMES
+                .iter()
+                .find(|event| *event == name)
+                .map(|event| Command::Event(event.to_string()))
+                .ok_or_else(|| bad("an event: address, takeaway, mid_backswing, top, mid_downswing, impact or finish")),
             ["play"] => Ok(Command::Control(C::Animation(Switch::On))),
             ["pause"] => Ok(Command::Control(C::Animation(Switch::Off))),
             ["step", frames] => frames
@@ -363,6 +388,17 @@ fn parse_joint(word: &str) -> Option<Joint> {
 
 fn parse_axis(word: &str) -> Option<Axis> {
     Axis::ALL.into_iter().find(|axis| axis.name() == word)
+}
+
+impl Switch {
+    /// What `flag` becomes.
+    pub fn applied_to(self, flag: bool) -> bool {
+        match self {
+            Switch::On => true,
+            Switch::Off => false,
+            Switch::Toggle => !flag,
+        }
+    }
 }
 
 fn parse_switch(word: &str) -> Option<Switch> {

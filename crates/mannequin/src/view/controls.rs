@@ -251,11 +251,7 @@ fn frame_time(frame: u64, rate: Option<u32>) -> f64 {
 }
 
 fn set(flag: &mut bool, switch: Switch) {
-    *flag = match switch {
-        Switch::On => true,
-        Switch::Off => false,
-        Switch::Toggle => !*flag,
-    };
+    *flag = switch.applied_to(*flag);
 }
 
 fn scale(value: f32, factor: f32, step: Step, min: f32, max: f32) -> f32 {

@@ -68,6 +68,7 @@ enum FileAction {
     LoadData,
     LoadClip,
     OpenMotion,
+    CompareWith,
     Screenshot,
 }
 
@@ -79,6 +80,7 @@ impl FileAction {
             FileAction::LoadData => "Load data.txt",
             FileAction::LoadClip => "Load clip",
             FileAction::OpenMotion => "Open motion (BVH, clip, data.txt)",
+            FileAction::CompareWith => "Compare with (an expert's swing, as a ghost)",
             FileAction::Screenshot => "Screenshot",
         }
     }
@@ -91,6 +93,7 @@ impl FileAction {
             FileAction::LoadData => Command::DataLoad(path),
             FileAction::LoadClip => Command::ClipLoad(path),
             FileAction::OpenMotion => Command::MotionLoad(path),
+            FileAction::CompareWith => Command::GhostLoad(path),
             FileAction::Screenshot => Command::Screenshot(path),
         }
     }
@@ -166,6 +169,7 @@ impl Menus {
         controls: &Controls,
         person: &Person<'_>,
         timeline: Timeline,
+        ghost: Option<GhostMenu>,
         eye_order: &str,
     ) -> Vec<Command> {
         let mut commands = Vec::new();
@@ -173,7 +177,7 @@ impl Menus {
             egui::MenuBar::new().ui(ui, |ui| {
                 self.file_menu(ui, controls, &mut commands);
                 stereo_menu(ui, controls, &mut commands);
-                play_menu(ui, controls, timeline, &mut commands);
+                play_menu(ui, controls, timeline, ghost, &mut commands);
                 ui.menu_button("Human", |ui| {
                     if item(ui, "Change Size...", "H") {
                         self.open_size_dialog(person);
@@ -292,6 +296,7 @@ impl Menus {
             ui.separator();
             for action in [
                 FileAction::OpenMotion,
+                FileAction::CompareWith,
                 FileAction::LoadBody,
                 FileAction::SaveBody,
                 FileAction::LoadData,
@@ -710,12 +715,21 @@ pub struct Timeline {
     pub duration_s: f64,
 }
 
+/// The expert's ghost, when one is loaded: what the Play menu shows of it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct GhostMenu {
+    pub shown: bool,
+    pub heat_shown: bool,
+    pub beside: bool,
+}
+
 /// Play/pause, stepping frame by frame, the speed and the time slider (the seed's SkillTec:
-/// "replay the scene one frame at a time").
+/// "replay the scene one frame at a time"), and with a ghost the swing's events.
 fn play_menu(
     ui: &mut egui::Ui,
     controls: &Controls,
     timeline: Timeline,
+    ghost: Option<GhostMenu>,
     commands: &mut Vec<Command>,
 ) {
     ui.menu_button("Play", |ui| {
@@ -751,6 +765,42 @@ fn play_menu(
             .suffix(" s");
         if ui.add(slider).changed() {
             commands.push(Command::Seek(position));
+        }
+        if let Some(ghost) = ghost {
+            ui.separator();
+            toggle(
+                ui,
+                "Expert ghost",
+                "G",
+                ghost.shown,
+                Command::Ghost(Switch::Toggle),
+                commands,
+            );
+            toggle(
+                ui,
+                "Ghost beside",
+                "",
+                ghost.beside,
+                Command::GhostBeside(Switch::Toggle),
+                commands,
+            );
+            toggle(
+                ui,
+                "Colour by deviation",
+                "D",
+                ghost.heat_shown,
+                Command::DeviationColors(Switch::Toggle),
+                commands,
+            );
+            ui.menu_button("Go to event", |ui| {
+                for event in swing::EVENT_NAMES {
+                    push_if(
+                        item(ui, &event.replace('_', " "), ""),
+                        Command::Event(event.to_string()),
+                        commands,
+                    );
+                }
+            });
         }
     });
 }
@@ -821,6 +871,8 @@ pub fn shortcut(key: &Key, modifiers: ModifiersState) -> Option<Shortcut> {
             "3" => Command::Control(Control::StereoMode(StereoMode::SideBySide)),
             "4" => Command::Control(Control::StereoMode(StereoMode::Mono)),
             "e" => Command::Control(Control::SwapEyes),
+            "g" => Command::Ghost(Switch::Toggle),
+            "d" => Command::DeviationColors(Switch::Toggle),
             "p" => Command::Screenshot(next_screenshot_name().into()),
             "h" => return Some(Shortcut::SizeDialog),
             _ => return None,
@@ -919,7 +971,7 @@ mod tests {
                         position_s: 0.0,
                         duration_s: 8.0,
                     };
-                    menus.show(ui, &controls, &person, timeline, "assumed");
+                    menus.show(ui, &controls, &person, timeline, None, "assumed");
                 });
                 // No renderer here to take the font texture.
                 output.textures_delta.clear();

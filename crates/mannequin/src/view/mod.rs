@@ -3,6 +3,7 @@
 mod app;
 mod command;
 mod controls;
+mod ghost;
 mod gpu;
 mod menu;
 mod publish;
@@ -42,6 +43,14 @@ pub struct ViewArgs {
     /// The monitor for fullscreen: its index in the start-up log, or part of its name.
     #[arg(long, value_name = "INDEX|NAME")]
     pub monitor: Option<String>,
+    /// An expert's swing to play as a ghost beside --motion's (a trainee's swing), aligned
+    /// through the swing events; File › Compare with… does the same.
+    #[arg(long, value_name = "FILE", requires = "motion")]
+    pub ghost: Option<PathBuf>,
+    /// The body the ghost's motion was made on (its root travel is scaled from it); the
+    /// seed's default body otherwise.
+    #[arg(long, value_name = "PROFILE", requires = "ghost")]
+    pub ghost_body: Option<PathBuf>,
     /// Commands to run, one a line (see docs/viewer.md).
     #[arg(long, value_name = "FILE")]
     pub script: Option<PathBuf>,
