@@ -148,12 +148,7 @@ fn a_backswing_stretched_by_1_3_aligns_and_shows_in_the_tempo() {
             path(&events_expert),
         ],
     );
-    // The stretched copy is sampled between captured frames, which smooths the capture's
-    // frame-to-frame jitter: its maximum reaches 1.9° (base x, at the start of the stretch), a
-    // difference the copy really has, so the 0.5° bound is held on the RMS here.
-    for (joint, axis, rms, _) in deviations(&report) {
-        assert!(rms < 0.5, "{joint} {axis}: rms {rms}°");
-    }
+    assert_all_below(&report, 0.5, None);
     let backswing = |side: &str| report["tempo"][side]["backswing_s"].as_f64().unwrap();
     let ratio = |side: &str| report["tempo"][side]["ratio"].as_f64().unwrap();
     let stretch = backswing("trainee") / backswing("expert");

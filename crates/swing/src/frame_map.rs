@@ -3,14 +3,14 @@
 //! A path matches whole frames, a staircase: where one side is slower, several of its frames go to
 //! one of the other's, and a frame's match is off by up to half a frame — on a golf downswing
 //! (hundreds of degrees per second) that alone is degrees of false deviation. So each frame's
-//! mean match is smoothed by a short least-squares line (7 frames) that stays within its segment
+//! mean match is smoothed by a short least-squares line (11 frames) that stays within its segment
 //! between anchors, which recovers a steady stretch to a small fraction of a frame; anchors map
 //! exactly, the identity path stays the identity, and the map never goes back in time.
 
 use crate::{Anchor, WarpingPath};
 
 /// Frames on each side of the one being fitted.
-const HALF_WINDOW: usize = 3;
+const HALF_WINDOW: usize = 5;
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct FrameMap {
@@ -186,13 +186,15 @@ mod tests {
         // Trainee twice as slow: frames 2k and 2k + 1 both match expert frame k.
         let pairs: Vec<_> = (0..40).map(|i| (i, i / 2)).collect();
         let map = FrameMap::new(&path(&pairs), &[]);
-        // The staircase's own line is j = (i − 0.5) / 2; away from the ends the 7-frame fit is
-        // off it by the odd step's share, 0.25 / 7 of a frame, where a whole match is off by 0.25.
-        for i in 4..36 {
+        // The staircase's own line is j = (i − 0.5) / 2; away from the ends the fit over an odd
+        // number of frames is off it by the odd step's share, 0.25 / frames of a frame, where a
+        // whole match is off by 0.25.
+        let frames = (2 * HALF_WINDOW + 1) as f64;
+        for i in HALF_WINDOW + 1..40 - HALF_WINDOW - 1 {
             let expected = (i as f64 - 0.5) / 2.0;
             let error = (map.expert_frame(i as f64) - expected).abs();
             assert!(
-                (error - 0.25 / 7.0).abs() < 1e-9,
+                (error - 0.25 / frames).abs() < 1e-9,
                 "frame {i}: off by {error}"
             );
         }
