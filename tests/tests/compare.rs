@@ -205,6 +205,21 @@ fn one_joint_offset_by_10_degrees_shows_there_only() {
 }
 
 #[test]
+fn the_same_swing_facing_another_way_matches() {
+    let Some(swing) = fixture(SWING) else {
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let original = swing_clip(dir.path(), &swing, None, "swing.toml");
+    let mut clip = Clip::load(&original).unwrap();
+    clip.turn_about_vertical(90.0);
+    let turned = dir.path().join("turned.toml");
+    std::fs::write(&turned, clip.to_toml()).unwrap();
+    let report = compare(dir.path(), &original, &turned, &[]);
+    assert_all_below(&report, 0.5, None);
+}
+
+#[test]
 fn the_same_swing_on_a_short_and_a_tall_body_matches() {
     let Some(swing) = fixture(SWING) else {
         return;

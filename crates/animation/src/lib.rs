@@ -5,6 +5,7 @@ pub mod check;
 pub mod clip;
 pub mod clip_file;
 pub mod seed_data;
+mod turn;
 
 pub use check::{check_limits, describe_all, LimitMode, Violation};
 pub use clip::{Clip, ClosureGap, Keyframe, Repeat, TooLong, MAX_FRAMES_PER_PLAY};

@@ -54,12 +54,25 @@ impl Analysis {
             trainee_body,
             sources.trainee_events,
         )?;
-        let expert = side(
+        let mut expert = side(
             sources.expert,
             expert_body,
             trainee_body,
             sources.expert_events,
         )?;
+        // Captures face wherever each lab's axes point: the expert is turned to face as the
+        // trainee does at address, so the base's angles compare.
+        let turn = facing_turn(&expert, &trainee);
+        if turn != 0.0 {
+            tracing::info!(
+                "{}: turned {turn:.1}° about the vertical to face as the trainee does at address",
+                sources.expert.display()
+            );
+            expert.clip.turn_about_vertical(turn);
+            expert.features = Features::measure(&expert.clip, trainee_body)
+                .with_context(|| format!("{}: measuring the swing", sources.expert.display()))?;
+            expert.angles = joint_angles(&expert.clip, &expert.features);
+        }
         if trainee.features.frame_rate != expert.features.frame_rate {
             bail!(
                 "{} is at {} Hz and {} at {} Hz; compare motions captured at the same rate",
@@ -122,16 +135,7 @@ fn side(path: &Path, own: &Body, target: &Body, events: Option<&Path>) -> anyhow
         })?,
     };
     let lead = swing::lead_side(&features, events.address, events.top);
-    let rate = features.frame_rate;
-    let angles = (0..features.len() as u64)
-        .flat_map(|frame| {
-            let pose = clip.sample_frame(frame, rate);
-            pose.rotations
-                .into_iter()
-                .flat_map(|r| r.to_array().map(f64::from))
-                .collect::<Vec<_>>()
-        })
-        .collect();
+    let angles = joint_angles(&clip, &features);
     Ok(Side {
         clip,
         features,
@@ -139,4 +143,27 @@ fn side(path: &Path, own: &Body, target: &Body, events: Option<&Path>) -> anyhow
         lead,
         angles,
     })
+}
+
+/// Every measured frame's joint angles, degrees, `PART_COUNT × 3` a frame.
+fn joint_angles(clip: &Clip, features: &Features) -> Vec<f64> {
+    let rate = features.frame_rate;
+    (0..features.len() as u64)
+        .flat_map(|frame| {
+            let pose = clip.sample_frame(frame, rate);
+            pose.rotations
+                .into_iter()
+                .flat_map(|r| r.to_array().map(f64::from))
+        })
+        .collect()
+}
+
+/// Degrees about the vertical that turn `side`'s hip line at address onto `reference`'s.
+fn facing_turn(side: &Side, reference: &Side) -> f32 {
+    let hips = |s: &Side| {
+        let line = s.features.frames[s.events.address].hip_line;
+        glam::Vec3::new(line.x, 0.0, line.z).normalize_or_zero()
+    };
+    let (from, to) = (hips(side), hips(reference));
+    from.cross(to).y.atan2(from.dot(to)).to_degrees()
 }

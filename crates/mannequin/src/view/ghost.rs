@@ -1,12 +1,13 @@
 //! The expert's swing as a ghost in the trainee's scene: played through the alignment so that
-//! each phase lines up, moved onto the spot where the trainee stands at address and turned to
-//! face the same way (captures are made in different places of different labs), drawn in one
-//! pale colour; and the trainee's parts coloured by their deviation on request.
+//! each phase lines up, turned (by the analysis) to face as the trainee does at address and
+//! moved onto the spot where the trainee stands then (captures are made in different places of
+//! different labs), drawn in one pale colour; and the trainee's parts coloured by their
+//! deviation on request.
 
 use std::path::{Path, PathBuf};
 
 use body::{Body, Part, PosedBody, PART_COUNT};
-use glam::{Affine3A, Mat4, Quat, Vec3};
+use glam::{Affine3A, Mat4, Vec3};
 use render::Primitive;
 
 use crate::compare_cmd::{Analysis, Sources};
@@ -27,7 +28,7 @@ const HEAT_FULL_SCALE_DEG: f64 = 20.0;
 pub struct Ghost {
     file: PathBuf,
     analysis: Analysis,
-    /// From where the expert stands (and faces) at address to where the trainee does.
+    /// From where the expert stands at address to where the trainee does.
     placement: Affine3A,
     heat: [[f32; 4]; PART_COUNT],
     pub shown: bool,
@@ -56,20 +57,13 @@ impl Ghost {
             expert_body,
             None,
         )?;
-        let at_address = |side: &crate::compare_cmd::Side| {
-            let frame = &side.features.frames[side.events.address];
-            let hips = Vec3::new(frame.hip_line.x, 0.0, frame.hip_line.z).normalize_or(Vec3::X);
-            (Vec3::new(frame.pelvis.x, 0.0, frame.pelvis.z), hips)
+        // The analysis turned the expert to the trainee's facing; it is moved onto its spot.
+        let spot = |side: &crate::compare_cmd::Side| {
+            let pelvis = side.features.frames[side.events.address].pelvis;
+            Vec3::new(pelvis.x, 0.0, pelvis.z)
         };
-        let (trainee_spot, trainee_hips) = at_address(&analysis.trainee);
-        let (expert_spot, expert_hips) = at_address(&analysis.expert);
-        let turn = expert_hips
-            .cross(trainee_hips)
-            .y
-            .atan2(expert_hips.dot(trainee_hips));
-        let placement = Affine3A::from_translation(trainee_spot)
-            * Affine3A::from_quat(Quat::from_rotation_y(turn))
-            * Affine3A::from_translation(-expert_spot);
+        let placement =
+            Affine3A::from_translation(spot(&analysis.trainee) - spot(&analysis.expert));
         let parts = crate::compare_cmd::part_deviations(&analysis.deviations);
         let heat = std::array::from_fn(|part| heat_color_linear(parts[part] / HEAT_FULL_SCALE_DEG));
         tracing::info!(
