@@ -88,6 +88,16 @@ fn a_swing_against_itself_deviates_nowhere_and_measures_the_same() {
     for event in ["address", "takeaway", "top", "impact", "finish"] {
         assert!(report["events"]["trainee"][event].is_u64(), "{event}");
     }
+    // Derivative DTW, banded, lines a swing up with itself as well.
+    let report = compare(
+        dir.path(),
+        &swing,
+        &swing,
+        &["--derivative", "--window", "20"],
+    );
+    assert_all_below(&report, 1e-9, None);
+    assert_eq!(report["alignment"]["derivative"], true);
+    assert_eq!(report["alignment"]["window"], 20);
 }
 
 #[test]

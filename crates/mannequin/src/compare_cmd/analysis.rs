@@ -40,13 +40,13 @@ pub struct Analysis {
 }
 
 impl Analysis {
-    /// Both motions put on `trainee_body` (the expert's made on `expert_body`), aligned with
-    /// a Sakoe–Chiba band of `window` frames per phase if given.
+    /// Both motions put on `trainee_body` (the expert's made on `expert_body`), aligned as
+    /// `options` say (the band applies per phase).
     pub fn new(
         sources: Sources,
         trainee_body: &Body,
         expert_body: &Body,
-        window: Option<usize>,
+        options: DtwOptions,
     ) -> anyhow::Result<Analysis> {
         let trainee = side(
             sources.trainee,
@@ -95,10 +95,6 @@ impl Analysis {
                 expert: e,
             })
             .collect();
-        let options = DtwOptions {
-            window,
-            derivative: false,
-        };
         let alignment =
             swing::align_ignoring_offsets(trainee_series, expert_series, &anchors, options)
                 .context("aligning the trainee with the expert")?;

@@ -15,6 +15,7 @@ use anyhow::Context as _;
 use body::{Axis, Body, Part, Profile};
 use serde_json::{json, Map, Value};
 use std::path::{Path, PathBuf};
+use swing::DtwOptions;
 
 #[derive(clap::Args)]
 pub struct CompareArgs {
@@ -39,6 +40,10 @@ pub struct CompareArgs {
     /// A Sakoe–Chiba band for the alignment, in frames (per phase); none by default.
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..))]
     pub window: Option<u32>,
+    /// Align on the joint angles' slopes (derivative DTW, which ignores offsets but misreads a
+    /// change of tempo) instead of their values.
+    #[arg(long)]
+    pub derivative: bool,
     /// The folder to write into (created if missing).
     #[arg(long, value_name = "DIR", default_value = "comparison")]
     pub out: PathBuf,
@@ -78,7 +83,10 @@ pub fn run(args: CompareArgs) -> anyhow::Result<()> {
         },
         &trainee_body,
         &expert_body,
-        args.window.map(|w| w as usize),
+        DtwOptions {
+            window: args.window.map(|w| w as usize),
+            derivative: args.derivative,
+        },
     )?;
     let mut joints = Map::new();
     for part in Part::ALL {
@@ -113,7 +121,8 @@ pub fn run(args: CompareArgs) -> anyhow::Result<()> {
         "events": {"trainee": events_json(&trainee), "expert": events_json(&expert)},
         "event_times_s": {"trainee": event_times(&trainee), "expert": event_times(&expert)},
         "tempo": {"trainee": tempo_json(&trainee), "expert": tempo_json(&expert)},
-        "alignment": {"distance_deg": distance, "window": args.window},
+        "alignment": {"distance_deg": distance, "window": args.window,
+                      "derivative": args.derivative},
         "joints": joints,
         "parts_rms_deg": parts,
         "metrics": metrics,

@@ -55,7 +55,7 @@ impl Ghost {
             },
             body,
             expert_body,
-            None,
+            swing::DtwOptions::default(),
         )?;
         // The analysis turned the expert to the trainee's facing; it is moved onto its spot.
         let spot = |side: &crate::compare_cmd::Side| {
