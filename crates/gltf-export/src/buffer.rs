@@ -67,7 +67,11 @@ pub(crate) fn floats<const N: usize>(
     target: Option<Target>,
     with_bounds: bool,
 ) -> Array {
-    let bytes = items.iter().flatten().flat_map(|v| v.to_le_bytes()).collect();
+    let bytes = items
+        .iter()
+        .flatten()
+        .flat_map(|v| v.to_le_bytes())
+        .collect();
     let bounds = with_bounds.then(|| {
         let mut min = [f32::MAX; N];
         let mut max = [f32::MIN; N];

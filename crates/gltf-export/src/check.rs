@@ -18,7 +18,9 @@ pub enum ExportError {
         vertices: usize,
         count: usize,
     },
-    #[error("index {position} of the mesh is {index}, expected less than {vertices} (the vertex count)")]
+    #[error(
+        "index {position} of the mesh is {index}, expected less than {vertices} (the vertex count)"
+    )]
     IndexOutOfRange {
         position: usize,
         index: u32,
@@ -40,13 +42,18 @@ pub enum ExportError {
     NoJoints,
     #[error("the skeleton has {count} joints, at most {} fit a 16-bit joint index", u16::MAX as usize + 1)]
     TooManyJoints { count: usize },
-    #[error("joint {joint} (\"{name}\") has parent {parent}, expected an earlier joint")]
-    ParentNotBefore {
+    #[error("joint {joint} (\"{name}\") has parent {parent}, expected less than {joints}")]
+    ParentOutOfRange {
         joint: usize,
         name: String,
         parent: usize,
+        joints: usize,
     },
-    #[error("the animation's frame rate is {0}, expected a finite number of frames per second above 0")]
+    #[error("joint {joint} (\"{name}\") is its own ancestor, expected a tree")]
+    Cycle { joint: usize, name: String },
+    #[error(
+        "the animation's frame rate is {0}, expected a finite number of frames per second above 0"
+    )]
     FrameRate(f32),
     #[error("the animation has {0} frames, expected at least 1")]
     NoFrames(usize),
@@ -85,7 +92,7 @@ pub(crate) fn check(scene: &Scene) -> Result<Checked, ExportError> {
     if mesh.indices.is_empty() {
         return Err(ExportError::NoTriangles);
     }
-    if mesh.indices.len() % 3 != 0 {
+    if !mesh.indices.len().is_multiple_of(3) {
         return Err(ExportError::PartialTriangle {
             count: mesh.indices.len(),
         });
@@ -154,11 +161,25 @@ fn check_skeleton(scene: &Scene) -> Result<usize, ExportError> {
         return Err(ExportError::TooManyJoints { count });
     }
     for (index, joint) in scene.joints.iter().enumerate() {
-        if let Some(parent) = joint.parent.filter(|&parent| parent >= index) {
-            return Err(ExportError::ParentNotBefore {
+        if let Some(parent) = joint.parent.filter(|&parent| parent >= count) {
+            return Err(ExportError::ParentOutOfRange {
                 joint: index,
                 name: joint.name.clone(),
                 parent,
+                joints: count,
+            });
+        }
+    }
+    // Every chain up reaches a root within `count` steps, or it loops.
+    for (index, joint) in scene.joints.iter().enumerate() {
+        let mut at = joint.parent;
+        for _ in 0..count {
+            at = at.and_then(|parent| scene.joints[parent].parent);
+        }
+        if at.is_some() {
+            return Err(ExportError::Cycle {
+                joint: index,
+                name: joint.name.clone(),
             });
         }
     }
@@ -170,12 +191,15 @@ fn check_skeleton(scene: &Scene) -> Result<usize, ExportError> {
     Ok(count)
 }
 
+/// Joint indices and weights, one set a vertex.
+type Influences = (Vec<[u16; 4]>, Vec<[f32; 4]>);
+
 /// Each vertex's influences merged by joint, strongest first, normalised; unused slots 0.
 fn influences(
     joints: &[[u16; 4]],
     weights: &[[f32; 4]],
     joint_count: usize,
-) -> Result<(Vec<[u16; 4]>, Vec<[f32; 4]>), ExportError> {
+) -> Result<Influences, ExportError> {
     let mut out_joints = Vec::with_capacity(joints.len());
     let mut out_weights = Vec::with_capacity(joints.len());
     for (vertex, (names, values)) in joints.iter().zip(weights).enumerate() {
@@ -224,18 +248,18 @@ fn influences(
 
 /// The inverse of each joint's rest world transform (column-major, as glTF stores them).
 fn inverse_bind_matrices(scene: &Scene, rest_rotations: &[Quat]) -> Vec<[f32; 16]> {
-    let mut world: Vec<Mat4> = Vec::with_capacity(scene.joints.len());
-    for (joint, rotation) in scene.joints.iter().zip(rest_rotations) {
-        let local = Mat4::from_rotation_translation(*rotation, Vec3::from(joint.translation));
-        let placed = match joint.parent {
-            Some(parent) => world[parent] * local,
-            None => local,
-        };
-        world.push(placed);
-    }
-    world
-        .iter()
-        .map(|m| {
+    let local = |i: usize| {
+        Mat4::from_rotation_translation(rest_rotations[i], Vec3::from(scene.joints[i].translation))
+    };
+    (0..scene.joints.len())
+        .map(|i| {
+            // Up the chain (a tree: checked), composing parents on the left.
+            let mut m = local(i);
+            let mut at = scene.joints[i].parent;
+            while let Some(parent) = at {
+                m = local(parent) * m;
+                at = scene.joints[parent].parent;
+            }
             let mut inverse = m.inverse();
             // Exactly affine: the format requires the last row to be (0, 0, 0, 1).
             inverse.x_axis.w = 0.0;
@@ -313,7 +337,8 @@ fn unit(v: Vec3, what: &'static str, at: usize) -> Result<Vec3, ExportError> {
     if !v.is_finite() {
         return Err(ExportError::NotFinite { what, at });
     }
-    v.try_normalize().ok_or(ExportError::ZeroLength { what, at })
+    v.try_normalize()
+        .ok_or(ExportError::ZeroLength { what, at })
 }
 
 fn unit_quaternion(q: [f32; 4], what: &'static str, at: usize) -> Result<Quat, ExportError> {

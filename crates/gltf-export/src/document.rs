@@ -16,7 +16,10 @@ use std::collections::BTreeMap;
 pub(crate) fn build(scene: &Scene, checked: &Checked) -> Result<(Root, Vec<u8>), ExportError> {
     let mut root = Root {
         asset: gltf_json::Asset {
-            generator: Some(format!("mannequin gltf-export {}", env!("CARGO_PKG_VERSION"))),
+            generator: Some(format!(
+                "mannequin gltf-export {}",
+                env!("CARGO_PKG_VERSION")
+            )),
             ..Default::default()
         },
         ..Default::default()

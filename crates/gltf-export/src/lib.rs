@@ -41,7 +41,7 @@ pub struct Mesh<'a> {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Joint {
     pub name: String,
-    /// An earlier joint of the list (parents come first).
+    /// Another joint of the list (the joints form a tree or a forest, in any order).
     pub parent: Option<usize>,
     pub translation: [f32; 3],
     /// A unit quaternion `[x, y, z, w]` (normalised again on export).

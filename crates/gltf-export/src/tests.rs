@@ -158,8 +158,12 @@ fn glb_chunks_are_aligned_and_padded_as_the_format_says() {
     assert_eq!(&bytes[16..20], b"JSON");
     assert_eq!(json_length % 4, 0);
     let json = &bytes[20..20 + json_length];
-    assert!(json.ends_with(b"}") || json.ends_with(b" "), "padded with spaces");
-    serde_json::from_slice::<serde_json::Value>(json).expect("the JSON chunk parses, padding and all");
+    assert!(
+        json.ends_with(b"}") || json.ends_with(b" "),
+        "padded with spaces"
+    );
+    serde_json::from_slice::<serde_json::Value>(json)
+        .expect("the JSON chunk parses, padding and all");
     let bin_at = 20 + json_length;
     let bin_length = u32_at(bin_at);
     assert_eq!(&bytes[bin_at + 4..bin_at + 8], b"BIN\0");
@@ -349,7 +353,11 @@ fn bad_scenes_are_refused_saying_what_and_where() {
     );
     assert_eq!(
         error(&|_, j, _| j[0].parent = Some(1)),
-        "joint 0 (\"lower\") has parent 1, expected an earlier joint"
+        "joint 0 (\"lower\") is its own ancestor, expected a tree"
+    );
+    assert_eq!(
+        error(&|_, j, _| j[1].parent = Some(2)),
+        "joint 1 (\"upper\") has parent 2, expected less than 2"
     );
     assert_eq!(
         error(&|_, _, a| a.frame_rate = 0.0),

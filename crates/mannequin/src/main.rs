@@ -5,6 +5,7 @@ mod body_cmd;
 mod compare_cmd;
 mod convert_cmd;
 mod emitter_cmd;
+mod export_cmd;
 mod image_size;
 mod motion;
 mod output;
@@ -36,6 +37,8 @@ enum Command {
     Compare(compare_cmd::CompareArgs),
     /// Convert a motion between BVH, clip TOML and the seed's data.txt, on a person's body.
     Convert(convert_cmd::ConvertArgs),
+    /// Export the body, its skeleton and a motion as glTF 2.0 (.glb or .gltf).
+    Export(export_cmd::ExportArgs),
     /// Body profiles: print the default, build one from stature, check a file.
     #[command(subcommand)]
     Body(body_cmd::BodyCommand),
@@ -66,6 +69,7 @@ fn main() -> std::process::ExitCode {
         Command::Body(cmd) => body_cmd::run(cmd),
         Command::Compare(args) => compare_cmd::run(args),
         Command::Convert(args) => convert_cmd::run(args),
+        Command::Export(args) => export_cmd::run(args),
         Command::Render(args) => render_cmd::run(args),
         Command::View(args) => view::run(args),
         Command::Emitter(cmd) => emitter_cmd::run(cmd),

@@ -1,0 +1,346 @@
+//! `mannequin export`: the files pass the Khronos glTF validator, and read back (with the
+//! `gltf` crate) they put every joint where the program's own pose evaluation (`mannequin
+//! animate`) does, frame by frame.
+
+use base64::Engine as _;
+use body::{Joint, Part};
+use e2e::{assert_clean_failure, fixture, mannequin, stderr_of, stdout_of, workspace_root};
+use glam::{Mat4, Quat, Vec3};
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+const TOLERANCE: f32 = 1e-4;
+
+fn path(p: &Path) -> &str {
+    p.to_str().expect("a UTF-8 temporary path")
+}
+
+fn export(args: &[&str]) {
+    let output = mannequin(&[&["export"], args].concat());
+    assert!(output.status.success(), "{}", stderr_of(&output));
+}
+
+/// The validator's report on a file. It is installed by `tools/env.sh` (which CI sources);
+/// without it the test fails, saying how to install it.
+fn validate(file: &Path) -> Value {
+    let modules = std::env::var_os("MANNEQUIN_GLTF_VALIDATOR")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| workspace_root().join("target/gltf-validator/node_modules"));
+    assert!(
+        modules.join("gltf-validator").is_dir(),
+        "the Khronos glTF validator is not installed in {}: run `source tools/env.sh` \
+         (it installs the npm package gltf-validator there)",
+        modules.display()
+    );
+    let output = Command::new("node")
+        .arg(workspace_root().join("tools/gltf-validator/validate.js"))
+        .arg(file)
+        .env("NODE_PATH", &modules)
+        .output()
+        .expect("node runs");
+    assert!(output.status.success(), "{}", stderr_of(&output));
+    serde_json::from_slice(&output.stdout).expect("a JSON report")
+}
+
+/// Validates and reports: no errors; warnings are printed, not failed on.
+fn assert_valid(file: &Path) {
+    let report = validate(file);
+    let issues = &report["issues"];
+    let count = |kind: &str| issues[kind].as_u64().expect("a count");
+    for message in issues["messages"].as_array().into_iter().flatten() {
+        eprintln!("{}: validator: {message}", file.display());
+    }
+    assert_eq!(count("numErrors"), 0, "{}: {issues:#}", file.display());
+    eprintln!(
+        "{}: validator: 0 errors, {} warnings, {} infos, {} hints",
+        file.display(),
+        count("numWarnings"),
+        count("numInfos"),
+        count("numHints")
+    );
+    assert_eq!(report["info"]["hasSkins"], true);
+    assert_eq!(report["info"]["animationCount"], 1);
+}
+
+/// What a glTF file says about its joints: rest local transforms and, per frame, animated ones.
+struct Skeleton {
+    names: Vec<String>,
+    parents: Vec<Option<usize>>,
+    rest: Vec<(Vec3, Quat)>,
+    translations: Vec<Option<Vec<Vec3>>>,
+    rotations: Vec<Option<Vec<Quat>>>,
+    times: Vec<f32>,
+    triangles: usize,
+}
+
+fn read_gltf(file: &Path) -> Skeleton {
+    let bytes = std::fs::read(file).expect("the exported file");
+    let gltf = gltf::Gltf::from_slice(&bytes).expect("a readable glTF");
+    let data = match gltf.buffers().next().expect("a buffer").source() {
+        gltf::buffer::Source::Bin => gltf.blob.clone().expect("a BIN chunk"),
+        gltf::buffer::Source::Uri(uri) => base64::engine::general_purpose::STANDARD
+            .decode(
+                uri.strip_prefix("data:application/octet-stream;base64,")
+                    .expect("an embedded buffer"),
+            )
+            .expect("base64"),
+    };
+    let skin = gltf.skins().next().expect("a skin");
+    let joints: Vec<_> = skin.joints().collect();
+    let node_to_joint = |node: usize| joints.iter().position(|j| j.index() == node);
+    let mut parents = vec![None; joints.len()];
+    for (j, joint) in joints.iter().enumerate() {
+        for child in joint.children() {
+            parents[node_to_joint(child.index()).expect("children are joints")] = Some(j);
+        }
+    }
+    let rest = joints
+        .iter()
+        .map(|joint| {
+            let (t, r, s) = joint.transform().decomposed();
+            assert_eq!(s, [1.0; 3], "no scale");
+            (Vec3::from(t), Quat::from_array(r))
+        })
+        .collect();
+    let mut skeleton = Skeleton {
+        names: joints
+            .iter()
+            .map(|j| j.name().expect("named joints").to_string())
+            .collect(),
+        parents,
+        rest,
+        translations: vec![None; joints.len()],
+        rotations: vec![None; joints.len()],
+        times: Vec::new(),
+        triangles: 0,
+    };
+    let animation = gltf.animations().next().expect("an animation");
+    for channel in animation.channels() {
+        let joint = node_to_joint(channel.target().node().index()).expect("animates joints");
+        let reader = channel.reader(|_| Some(&data));
+        skeleton.times = reader.read_inputs().expect("times").collect();
+        match reader.read_outputs().expect("values") {
+            gltf::animation::util::ReadOutputs::Translations(v) => {
+                skeleton.translations[joint] = Some(v.map(Vec3::from).collect());
+            }
+            gltf::animation::util::ReadOutputs::Rotations(v) => {
+                skeleton.rotations[joint] = Some(v.into_f32().map(Quat::from_array).collect());
+            }
+            _ => panic!("only translations and rotations are animated"),
+        }
+    }
+    let primitive = gltf
+        .meshes()
+        .next()
+        .expect("a mesh")
+        .primitives()
+        .next()
+        .expect("a primitive");
+    skeleton.triangles = primitive.indices().expect("indices").count() / 3;
+    skeleton
+}
+
+impl Skeleton {
+    /// Every joint's world position at an animation frame, by name.
+    fn positions(&self, frame: usize) -> Vec<(String, Vec3)> {
+        let local = |j: usize| {
+            let (rest_t, rest_r) = self.rest[j];
+            let t = self.translations[j].as_ref().map_or(rest_t, |v| v[frame]);
+            let r = self.rotations[j].as_ref().map_or(rest_r, |v| v[frame]);
+            Mat4::from_rotation_translation(r, t)
+        };
+        (0..self.names.len())
+            .map(|j| {
+                let mut world = local(j);
+                let mut at = self.parents[j];
+                while let Some(parent) = at {
+                    world = local(parent) * world;
+                    at = self.parents[parent];
+                }
+                (self.names[j].clone(), world.w_axis.truncate())
+            })
+            .collect()
+    }
+}
+
+/// `mannequin animate`'s joint positions of every frame, by part name.
+fn animate(args: &[&str]) -> Vec<Vec<(String, Vec3)>> {
+    let output = mannequin(&[&["animate"], args].concat());
+    assert!(output.status.success(), "{}", stderr_of(&output));
+    stdout_of(&output)
+        .lines()
+        .map(|line| {
+            let frame: Value = serde_json::from_str(line).expect("a JSON line");
+            frame["joints"]
+                .as_object()
+                .expect("joints")
+                .iter()
+                .map(|(name, p)| {
+                    let part = match name.as_str() {
+                        "base" => Part::Base,
+                        joint => Joint::from_name(joint).expect("a joint name").child(),
+                    };
+                    let p: Vec<f32> = serde_json::from_value(p.clone()).expect("[x, y, z]");
+                    (part.name().to_string(), Vec3::new(p[0], p[1], p[2]))
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// The largest distance between the file's joints at `frame` and the program's.
+fn largest_gap(file: &Skeleton, frame: usize, expected: &[(String, Vec3)]) -> f32 {
+    let got = file.positions(frame);
+    assert_eq!(got.len(), expected.len(), "every part is a joint");
+    expected
+        .iter()
+        .map(|(name, want)| {
+            let (_, at) = got
+                .iter()
+                .find(|(n, _)| n == name)
+                .unwrap_or_else(|| panic!("joint {name} in the file"));
+            at.distance(*want)
+        })
+        .fold(0.0, f32::max)
+}
+
+#[test]
+fn the_seed_walk_exports_valid_and_every_frame_matches_the_pose() {
+    let dir = tempfile::tempdir().unwrap();
+    let glb = dir.path().join("walk.glb");
+    let gltf = dir.path().join("walk.gltf");
+    export(&["--out", path(&glb)]);
+    export(&["--out", path(&gltf), "--frames", "20"]);
+    assert_valid(&glb);
+    assert_valid(&gltf);
+    let expected = animate(&["--frames", "20"]);
+    for file in [&glb, &gltf] {
+        let skeleton = read_gltf(file);
+        assert!(
+            skeleton.triangles > 1000,
+            "{} triangles",
+            skeleton.triangles
+        );
+        // One cycle and its closing frame, at 20 per second.
+        assert_eq!(skeleton.times.len(), expected.len() + 1);
+        assert!((skeleton.times[20] - 1.0).abs() < 1e-6);
+        let worst = (0..expected.len())
+            .map(|f| largest_gap(&skeleton, f, &expected[f]))
+            .fold(0.0, f32::max);
+        assert!(
+            worst < TOLERANCE,
+            "{}: {worst} from the pose",
+            file.display()
+        );
+        let closing = largest_gap(&skeleton, expected.len(), &expected[0]);
+        assert!(
+            closing < TOLERANCE,
+            "the loop closes on its first frame: {closing}"
+        );
+    }
+}
+
+#[test]
+fn a_cmu_capture_exports_valid_at_its_own_rate_and_matches_the_pose() {
+    let Some(capture) = fixture("mocap/cmu-07_01-walk.bvh") else {
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let glb = dir.path().join("cmu walk.glb");
+    export(&["--motion", path(&capture), "--out", path(&glb)]);
+    assert_valid(&glb);
+    let skeleton = read_gltf(&glb);
+    let expected = animate(&["--motion", path(&capture)]);
+    assert!(expected.len() > 300);
+    assert_eq!(skeleton.times.len(), expected.len(), "every captured frame");
+    let step = skeleton.times[1] - skeleton.times[0];
+    assert!(
+        (step - 1.0 / 120.0).abs() < 1e-6,
+        "the capture's 120 Hz: {step}"
+    );
+    let worst = (0..expected.len())
+        .map(|f| largest_gap(&skeleton, f, &expected[f]))
+        .fold(0.0, f32::max);
+    assert!(worst < TOLERANCE, "{worst} from the pose");
+}
+
+#[test]
+fn a_measured_person_exports_in_metres() {
+    let dir = tempfile::tempdir().unwrap();
+    let profile = dir.path().join("p.toml");
+    let output = mannequin(&["body", "from-stature", "1.8"]);
+    assert!(output.status.success(), "{}", stderr_of(&output));
+    std::fs::write(&profile, &output.stdout).unwrap();
+    let gltf = dir.path().join("p.gltf");
+    export(&["--body", path(&profile), "--out", path(&gltf)]);
+    assert_valid(&gltf);
+    let skeleton = read_gltf(&gltf);
+    let head = skeleton
+        .positions(0)
+        .into_iter()
+        .find(|(n, _)| n == "head")
+        .unwrap()
+        .1;
+    assert!(head.y > 1.3 && head.y < 1.8, "the neck at {} m", head.y);
+}
+
+#[test]
+fn bad_outputs_and_inputs_are_refused_and_existing_files_kept() {
+    let dir = tempfile::tempdir().unwrap();
+    let existing = dir.path().join("mine.glb");
+    std::fs::write(&existing, "not yours").unwrap();
+    let stderr = assert_clean_failure(&mannequin(&["export", "--out", path(&existing)]));
+    assert!(stderr.contains("already exists and is kept"), "{stderr}");
+    assert_eq!(std::fs::read_to_string(&existing).unwrap(), "not yours");
+    export(&["--out", path(&existing), "--overwrite"]);
+    assert_eq!(&std::fs::read(&existing).unwrap()[..4], b"glTF");
+
+    let stderr = assert_clean_failure(&mannequin(&[
+        "export",
+        "--out",
+        path(&dir.path().join("walk.obj")),
+    ]));
+    assert!(
+        stderr.contains("walk.obj: expected an output ending in .glb or .gltf"),
+        "{stderr}"
+    );
+    let stderr = assert_clean_failure(&mannequin(&[
+        "export",
+        "--out",
+        path(&dir.path().join("no/such/walk.glb")),
+    ]));
+    assert!(stderr.contains("does not exist"), "{stderr}");
+    let stderr = assert_clean_failure(&mannequin(&["export", "--out", path(dir.path())]));
+    assert!(stderr.contains("is a directory"), "{stderr}");
+    let missing = dir.path().join("missing.bvh");
+    let out = dir.path().join("out.glb");
+    let stderr = assert_clean_failure(&mannequin(&[
+        "export",
+        "--motion",
+        path(&missing),
+        "--out",
+        path(&out),
+    ]));
+    assert!(stderr.contains("missing.bvh"), "{stderr}");
+    let bad = dir.path().join("bad.bvh");
+    std::fs::write(&bad, "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0\n").unwrap();
+    let stderr = assert_clean_failure(&mannequin(&[
+        "export",
+        "--motion",
+        path(&bad),
+        "--out",
+        path(&out),
+    ]));
+    assert!(
+        stderr.contains("bad.bvh:5:1: expected the OFFSET's z"),
+        "names the file, line and column: {stderr}"
+    );
+    assert!(!out.exists(), "nothing written on failure");
+    let mut names: Vec<_> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().into_string().unwrap())
+        .collect();
+    names.sort();
+    assert_eq!(names, ["bad.bvh", "mine.glb"], "no temporary files left");
+}
