@@ -210,8 +210,16 @@ fn the_seed_walk_exports_valid_and_every_frame_matches_the_pose() {
     let dir = tempfile::tempdir().unwrap();
     let glb = dir.path().join("walk.glb");
     let gltf = dir.path().join("walk.gltf");
+    // The default look (the skin) as .glb, the mannequin's as .gltf.
     export(&["--out", path(&glb)]);
-    export(&["--out", path(&gltf), "--frames", "20"]);
+    export(&[
+        "--out",
+        path(&gltf),
+        "--frames",
+        "20",
+        "--look",
+        "mannequin",
+    ]);
     assert_valid(&glb);
     assert_valid(&gltf);
     let expected = animate(&["--frames", "20"]);

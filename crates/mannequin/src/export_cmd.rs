@@ -3,6 +3,7 @@
 //! tools. Axes and units are ours, which are glTF's: +y up, facing +z, left +x, the body's units
 //! (metres for a measured person). See docs/export.md.
 
+use crate::look::Look;
 use crate::motion::{Motion, MotionArgs};
 use crate::output::{check_target, write_file, Existing};
 use animation::{Repeat, MAX_FRAMES_PER_PLAY};
@@ -20,8 +21,8 @@ pub struct ExportArgs {
     /// existing file is kept unless --overwrite.
     #[arg(long, value_name = "FILE")]
     pub out: PathBuf,
-    /// The surface: the mannequin's boxes and spheres.
-    #[arg(long, value_enum, default_value = "mannequin")]
+    /// The surface: the smooth skin or the mannequin's boxes and spheres.
+    #[arg(long, value_enum, default_value = "skin")]
     pub look: Look,
     /// Frames per clip second for keyframes (a capture keeps its own rate).
     #[arg(long, default_value_t = 20, value_parser = clap::value_parser!(u32).range(1..=1000))]
@@ -29,11 +30,6 @@ pub struct ExportArgs {
     /// Replace FILE if it exists.
     #[arg(long)]
     pub overwrite: bool,
-}
-
-#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Look {
-    Mannequin,
 }
 
 pub fn run(args: ExportArgs) -> anyhow::Result<()> {
@@ -56,9 +52,7 @@ pub fn run(args: ExportArgs) -> anyhow::Result<()> {
     if frame_count > MAX_FRAMES_PER_PLAY {
         bail!("{frame_count} frames at {rate} per second; one file holds at most {MAX_FRAMES_PER_PLAY}");
     }
-    let mesh = match args.look {
-        Look::Mannequin => skin::mannequin_mesh(&motion.body),
-    };
+    let mesh = args.look.mesh(&motion.body);
     let joints = skeleton(&motion.body);
     let animation = sample(&motion, rate, frame_count);
     let scene = Scene {
@@ -72,7 +66,7 @@ pub fn run(args: ExportArgs) -> anyhow::Result<()> {
         },
         joints: &joints,
         animation: Some(&animation),
-        colour: [0.6, 0.62, 0.66, 1.0],
+        colour: args.look.colour(),
     };
     let bytes = gltf_export::export(&scene, container)
         .with_context(|| format!("{}: exporting", args.out.display()))?;

@@ -7,6 +7,7 @@ mod convert_cmd;
 mod emitter_cmd;
 mod export_cmd;
 mod image_size;
+mod look;
 mod motion;
 mod output;
 mod people;
