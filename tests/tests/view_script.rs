@@ -837,3 +837,44 @@ fn ghost_commands_without_a_swing_are_refused() {
     assert!(messages[1].contains("no ghost"), "{messages:?}");
     assert!(messages[2].contains("open it first"), "{messages:?}");
 }
+
+/// With a ghost in the scene, frame-sequential presentation keeps its eyes in order.
+#[test]
+fn a_ghost_keeps_the_eyes_alternating() {
+    let (Some(trainee), Some(expert)) = (
+        e2e::fixture("mocap/cmu-64_04-golf-swing.bvh"),
+        e2e::fixture("mocap/cmu-64_01-golf-swing-daz-skeleton.bvh"),
+    ) else {
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let script = write_script(dir.path(), "deviation on\nplay\n");
+    let (stats, stderr) = view_ok(
+        &[
+            "--motion",
+            trainee.to_str().unwrap(),
+            "--ghost",
+            expert.to_str().unwrap(),
+            "--stereo",
+            "frame-sequential",
+            "--script",
+            &script,
+            "--exit-after-frames",
+            "40",
+        ],
+        dir.path(),
+    );
+    assert_eq!(stats["stereo_mode"], "frame-sequential");
+    let sequence = stats["eye_sequence"].as_str().unwrap();
+    assert!(
+        !sequence.is_empty() && sequence.as_bytes().chunks(2).all(|pair| pair == b"LR"),
+        "{sequence}"
+    );
+    assert_eq!(stats["repeated_refreshes"], 0);
+    assert_eq!(stats["validation_errors"], 0, "{stderr}");
+    assert_eq!(
+        stats["script_errors"].as_array().unwrap().len(),
+        0,
+        "{stats}"
+    );
+}
