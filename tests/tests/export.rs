@@ -72,6 +72,11 @@ struct Skeleton {
     rotations: Vec<Option<Vec<Quat>>>,
     times: Vec<f32>,
     triangles: usize,
+    /// The mesh in the bind pose, its joints and weights, and the skin's inverse bind matrices.
+    positions: Vec<Vec3>,
+    joints: Vec<[u16; 4]>,
+    weights: Vec<[f32; 4]>,
+    inverse_bind: Vec<Mat4>,
 }
 
 fn read_gltf(file: &Path) -> Skeleton {
@@ -114,6 +119,15 @@ fn read_gltf(file: &Path) -> Skeleton {
         rotations: vec![None; joints.len()],
         times: Vec::new(),
         triangles: 0,
+        positions: Vec::new(),
+        joints: Vec::new(),
+        weights: Vec::new(),
+        inverse_bind: skin
+            .reader(|_| Some(&data))
+            .read_inverse_bind_matrices()
+            .expect("inverse bind matrices")
+            .map(|m| Mat4::from_cols_array_2d(&m))
+            .collect(),
     };
     let animation = gltf.animations().next().expect("an animation");
     for channel in animation.channels() {
@@ -138,12 +152,54 @@ fn read_gltf(file: &Path) -> Skeleton {
         .next()
         .expect("a primitive");
     skeleton.triangles = primitive.indices().expect("indices").count() / 3;
+    let reader = primitive.reader(|_| Some(&data));
+    skeleton.positions = reader
+        .read_positions()
+        .expect("positions")
+        .map(Vec3::from)
+        .collect();
+    skeleton.joints = reader.read_joints(0).expect("joints").into_u16().collect();
+    skeleton.weights = reader
+        .read_weights(0)
+        .expect("weights")
+        .into_f32()
+        .collect();
     skeleton
 }
 
 impl Skeleton {
     /// Every joint's world position at an animation frame, by name.
     fn positions(&self, frame: usize) -> Vec<(String, Vec3)> {
+        self.worlds(frame)
+            .into_iter()
+            .zip(&self.names)
+            .map(|(world, name)| (name.clone(), world.w_axis.truncate()))
+            .collect()
+    }
+
+    /// The mesh at an animation frame as every glTF viewer skins it (linear blend).
+    fn deformed(&self, frame: usize) -> Vec<Vec3> {
+        let skinning: Vec<Mat4> = self
+            .worlds(frame)
+            .iter()
+            .zip(&self.inverse_bind)
+            .map(|(world, inverse)| *world * *inverse)
+            .collect();
+        self.positions
+            .iter()
+            .zip(self.joints.iter().zip(&self.weights))
+            .map(|(p, (joints, weights))| {
+                joints
+                    .iter()
+                    .zip(weights)
+                    .map(|(&j, &w)| w * skinning[j as usize].transform_point3(*p))
+                    .sum()
+            })
+            .collect()
+    }
+
+    /// Every joint's world matrix at an animation frame.
+    fn worlds(&self, frame: usize) -> Vec<Mat4> {
         let local = |j: usize| {
             let (rest_t, rest_r) = self.rest[j];
             let t = self.translations[j].as_ref().map_or(rest_t, |v| v[frame]);
@@ -158,7 +214,7 @@ impl Skeleton {
                     world = local(parent) * world;
                     at = self.parents[parent];
                 }
-                (self.names[j].clone(), world.w_axis.truncate())
+                world
             })
             .collect()
     }
@@ -351,4 +407,66 @@ fn bad_outputs_and_inputs_are_refused_and_existing_files_kept() {
         .collect();
     names.sort();
     assert_eq!(names, ["bad.bvh", "mine.glb"], "no temporary files left");
+}
+
+/// The skin as the body poses it, by the crates' own formula (linear blend of part frames
+/// relative to the bind pose), against the file skinned as a viewer does.
+#[test]
+fn the_exported_skin_deforms_as_the_body_poses_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let glb = dir.path().join("skin.glb");
+    export(&["--out", path(&glb)]);
+    let file = read_gltf(&glb);
+    let profile = body::Profile::default();
+    let body = body::Body::new(profile.size.clone());
+    let mesh = skin::skin_mesh(&body);
+    assert_eq!(file.positions.len(), mesh.positions.len());
+    let bind = skin::bind_pose(&body);
+    let clip = animation::Clip::seed_walk();
+    for frame in [0, 37, 90, 151] {
+        let pose = clip.sample_frame(frame as u64, 20).clamped(&profile.limits);
+        let mut posed = body::PosedBody::default();
+        body.pose_into_grounded(&pose, clip.ground, &mut posed);
+        let got = file.deformed(frame);
+        let worst = mesh
+            .positions
+            .iter()
+            .zip(mesh.joints.iter().zip(&mesh.weights))
+            .zip(&got)
+            .map(|((p, (joints, weights)), at)| {
+                let want: Vec3 = joints
+                    .iter()
+                    .zip(weights)
+                    .map(|(&j, &w)| {
+                        let j = j as usize;
+                        w * (posed.parts[j] * bind.parts[j].inverse())
+                            .transform_point3(Vec3::from(*p))
+                    })
+                    .sum();
+                want.distance(*at)
+            })
+            .fold(0.0, f32::max);
+        assert!(worst < TOLERANCE, "frame {frame}: a vertex {worst} away");
+    }
+}
+
+/// The mannequin's boxes and spheres, skinned from the file, stand on the floor at every frame:
+/// the body's exact ground contact (its lowest point is a box's corner or a sphere's pole).
+#[test]
+fn the_exported_mannequin_stands_on_the_floor_at_every_frame() {
+    let dir = tempfile::tempdir().unwrap();
+    let glb = dir.path().join("mannequin.glb");
+    export(&["--out", path(&glb), "--look", "mannequin"]);
+    let file = read_gltf(&glb);
+    for frame in 0..file.times.len() {
+        let lowest = file
+            .deformed(frame)
+            .iter()
+            .map(|p| p.y)
+            .fold(f32::MAX, f32::min);
+        assert!(
+            lowest.abs() < TOLERANCE,
+            "frame {frame}: the lowest point at y = {lowest}"
+        );
+    }
 }
