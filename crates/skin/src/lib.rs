@@ -14,14 +14,22 @@
 //!
 //! - [`mannequin_mesh`]: the boxes and spheres of today's look, each rigidly bound to its part.
 //! - [`skin_mesh`]: a smooth closed skin over the whole body, blended across the joints.
+//!
+//! # Deformation
+//!
+//! [`joint_motions`] gives each joint's motion from the bind pose as a [`DualQuat`]; [`deform`]
+//! applies dual-quaternion skinning on the CPU (the reference for the renderer's vertex shader,
+//! shaders/skinned.wgsl), [`ground`] puts the deformed surface's lowest point on y = 0.
 
 mod mannequin;
 mod mesh;
+mod skinning;
 mod solid;
 mod surface;
 
 pub use mannequin::mannequin_mesh;
 pub use mesh::{bind_pose, SkinnedMesh, JOINT_COUNT};
+pub use skinning::{blend, deform, ground, joint_motions, lowest_point, DualQuat};
 pub use surface::skin_mesh;
 
 #[cfg(test)]
