@@ -1,4 +1,4 @@
-// Solid, lit primitives (unit cubes and unit spheres), instanced.
+// Solid, lit primitives (unit cubes and unit spheres), instanced; and skinned meshes.
 // Positions arrive in world space through a per-instance model matrix; the push constants carry
 // one view-projection matrix per eye, already in Vulkan clip space (see build.rs on the Y flip).
 
@@ -91,6 +91,85 @@ fn vs_multiview(in: VertexIn, @builtin(view_index) view: u32) -> VertexOut {
 @vertex
 fn vs_single(in: VertexIn) -> VertexOut {
     return transform(in, views.first);
+}
+
+// Skinned meshes: each vertex follows up to four joints by dual-quaternion skinning (the
+// formula of crates/skin/src/skinning.rs, its CPU reference). One draw's joints: real and dual
+// parts of each joint's unit dual quaternion, and its colour.
+const MAX_JOINTS: u32 = 64u;
+
+struct Joints {
+    real: array<vec4<f32>, MAX_JOINTS>,
+    dual: array<vec4<f32>, MAX_JOINTS>,
+    color: array<vec4<f32>, MAX_JOINTS>,
+}
+
+@group(0) @binding(0) var<uniform> joints: Joints;
+
+struct SkinnedIn {
+    @location(0) position: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+    @location(2) joint: vec4<u32>,
+    @location(3) weight: vec4<f32>,
+}
+
+// The blend so far: dual quaternion (real, dual) and colour.
+struct Blend {
+    real: vec4<f32>,
+    dual: vec4<f32>,
+    color: vec3<f32>,
+}
+
+// Adds one joint, its quaternion turned into the first joint's hemisphere.
+fn add_joint(blend: Blend, pivot: vec4<f32>, joint: u32, weight: f32) -> Blend {
+    let real = joints.real[joint];
+    let w = select(weight, -weight, dot(real, pivot) < 0.0);
+    return Blend(
+        blend.real + real * w,
+        blend.dual + joints.dual[joint] * w,
+        blend.color + joints.color[joint].rgb * weight,
+    );
+}
+
+// v rotated by the unit quaternion q.
+fn rotate(q: vec4<f32>, v: vec3<f32>) -> vec3<f32> {
+    let t = 2.0 * cross(q.xyz, v);
+    return v + q.w * t + cross(q.xyz, t);
+}
+
+fn skin(in: SkinnedIn, view_proj: mat4x4<f32>) -> VertexOut {
+    let pivot = joints.real[in.joint.x];
+    var blend = Blend(vec4<f32>(0.0), vec4<f32>(0.0), vec3<f32>(0.0));
+    blend = add_joint(blend, pivot, in.joint.x, in.weight.x);
+    blend = add_joint(blend, pivot, in.joint.y, in.weight.y);
+    blend = add_joint(blend, pivot, in.joint.z, in.weight.z);
+    blend = add_joint(blend, pivot, in.joint.w, in.weight.w);
+    let norm = length(blend.real);
+    let real = blend.real / norm;
+    let dual = blend.dual / norm;
+    let translation = 2.0 * (real.w * dual.xyz - dual.w * real.xyz + cross(real.xyz, dual.xyz));
+    let world = vec4<f32>(rotate(real, in.position) + translation, 1.0);
+    let color = lit(blend.color, rotate(real, in.normal));
+    var out: VertexOut;
+    out.clip = view_proj * world;
+    out.color = encode_srgb(color);
+    out.dark = out.color;
+    out.floor_position = world.xz;
+    out.checker = 0.0;
+    return out;
+}
+
+@vertex
+fn vs_skinned_multiview(in: SkinnedIn, @builtin(view_index) view: u32) -> VertexOut {
+    if view == 0u {
+        return skin(in, views.first);
+    }
+    return skin(in, views.second);
+}
+
+@vertex
+fn vs_skinned_single(in: SkinnedIn) -> VertexOut {
+    return skin(in, views.first);
 }
 
 @fragment

@@ -90,6 +90,12 @@ pub enum RenderError {
 
     #[error("the stereo camera is not usable: {0}")]
     BadCamera(String),
+
+    #[error("the skinned mesh is not usable: {0}")]
+    BadMesh(String),
+
+    #[error("the scene has {count} skinned meshes; the renderer draws at most {max}")]
+    TooManySkinnedDraws { count: usize, max: usize },
 }
 
 pub type Result<T, E = RenderError> = std::result::Result<T, E>;

@@ -1,5 +1,5 @@
 //! The raw-Vulkan renderer (ash + gpu-allocator): solid, lit, depth-tested unit boxes and
-//! spheres with a floor, in mono or in stereo with the seed's parallel-axis asymmetric-frustum
+//! spheres and skinned meshes with a floor, in mono or in stereo with the seed's parallel-axis asymmetric-frustum
 //! projection. It draws a list of [`Primitive`]s and knows nothing about bodies.
 //!
 //! # API
@@ -20,6 +20,10 @@
 //!   images are `R8G8B8A8_SRGB` or `B8G8R8A8_SRGB`, written through a UNORM view). One
 //!   view matrix per layer, from [`StereoCamera::view_projection`] /
 //!   [`StereoCamera::eye_matrices`]. Leaves the eye image in `SHADER_READ_ONLY_OPTIMAL`.
+//! - Skinned meshes: [`SkinnedMesh::new`]`(&ctx, &`[`SkinnedMeshData`]`)` uploads a mesh whose
+//!   vertices name up to four joints with weights; a [`Scene`]'s `skinned` list draws it with
+//!   per-frame joint motions (unit dual quaternions) and colours ([`SkinnedDraw`]), deformed in
+//!   the vertex shader by dual-quaternion skinning.
 //! - [`Compositor::new`]`(&ctx, format)`, [`Compositor::source`]`(&eyes)` and
 //!   [`Compositor::record`]`(cmd, &source, &`[`Destination`]`, `[`Composition`]`)`: one eye, side
 //!   by side, top-bottom or anaglyph into any colour image view (e.g. a swapchain image, with
@@ -43,6 +47,7 @@ mod pipeline;
 pub mod present;
 mod primitive;
 mod renderer;
+mod skinned;
 mod stereo;
 pub mod swapchain;
 mod target;
@@ -56,5 +61,6 @@ pub use error::{RenderError, Result};
 pub use offscreen::{OffscreenOptions, OffscreenRenderer, Output, RgbaImage, OUTPUT_FORMAT};
 pub use primitive::{Floor, Primitive, Scene, Shape};
 pub use renderer::{Renderer, RendererOptions, MAX_PRIMITIVES};
+pub use skinned::{SkinnedDraw, SkinnedMesh, SkinnedMeshData, MAX_JOINTS, MAX_SKINNED_DRAWS};
 pub use stereo::{DepthRange, Eye, ParallaxReport, Screen, StereoCamera, View, COMFORT_ANGLE_DEG};
 pub use target::EyeTarget;

@@ -3,6 +3,7 @@
 
 use glam::{Mat4, Vec3};
 
+use crate::skinned::SkinnedDraw;
 use crate::stereo::{DepthRange, StereoCamera};
 
 /// A unit shape: the cube [-1, 1]³ or the sphere of radius 1 about the origin.
@@ -73,6 +74,8 @@ impl Floor {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Scene {
     pub primitives: Vec<Primitive>,
+    /// Skinned meshes, drawn after the primitives.
+    pub skinned: Vec<SkinnedDraw>,
     pub floor: Option<Floor>,
     /// Linear RGBA clear colour. The seed used a dark grey rather than black: less ghosting.
     pub background: [f32; 4],
@@ -82,6 +85,7 @@ impl Default for Scene {
     fn default() -> Self {
         Scene {
             primitives: Vec::new(),
+            skinned: Vec::new(),
             floor: Some(Floor::default()),
             background: [0.035, 0.035, 0.04, 1.0],
         }
@@ -90,7 +94,8 @@ impl Default for Scene {
 
 impl Scene {
     /// The world z range of what `camera` sees: every primitive (from the corners of its
-    /// transformed unit cube, which holds the sphere too) after the camera's turn, and the
+    /// transformed unit cube, which holds the sphere too) and skinned mesh (the corners of its
+    /// bounds) after the camera's turn, and the
     /// floor from its far edge to where the lower edge of the view meets it. `None` for an
     /// empty scene.
     pub fn depth_range(&self, camera: &StereoCamera) -> Option<DepthRange> {
@@ -106,6 +111,17 @@ impl Scene {
                 matrix.transform_point3(corner).z
             })
         });
+        let skinned = self.skinned.iter().flat_map(|draw| {
+            let [lo, hi] = draw.bounds;
+            (0..8).map(move |i| {
+                let corner = Vec3::new(
+                    if i & 1 == 0 { lo.x } else { hi.x },
+                    if i & 2 == 0 { lo.y } else { hi.y },
+                    if i & 4 == 0 { lo.z } else { hi.z },
+                );
+                turn.transform_point3(corner).z
+            })
+        });
         let floor = self.floor.iter().flat_map(|floor| {
             // The turned square's farthest corner, and the nearest floor point in view.
             let [x, z] = floor.centre;
@@ -119,6 +135,7 @@ impl Scene {
             [far, nearest_seen.min(near)]
         });
         corners
+            .chain(skinned)
             .chain(floor)
             .fold(None, |range: Option<DepthRange>, z| {
                 Some(match range {

@@ -11,6 +11,7 @@ use crate::memory::{full_range, transition, Buffer, Transition};
 use crate::mesh::{self, Mesh, Vertex};
 use crate::pipeline::{create_pipeline, set_viewport, spirv, PipelineDesc, ShaderModule};
 use crate::primitive::{Primitive, Scene, Shape};
+use crate::skinned::{SkinnedVertex, JOINT_BLOCK, MAX_SKINNED_DRAWS};
 use crate::target::{attachment_format, EyeTarget};
 
 /// Per-instance data, as the scene shader's instance attributes expect (128 bytes).
@@ -71,8 +72,26 @@ struct Pass<'a> {
     color: vk::ImageView,
     depth: vk::ImageView,
     view_mask: u32,
-    pipeline: vk::Pipeline,
+    pipelines: Pipelines,
     views: &'a [Mat4],
+}
+
+/// The pipelines of one kind of pass (one view or multiview): instanced shapes, skinned meshes.
+#[derive(Clone, Copy)]
+struct Pipelines {
+    shapes: vk::Pipeline,
+    skinned: vk::Pipeline,
+}
+
+/// What skinned draws need besides their pipelines: the joint blocks' uniform buffer (one
+/// block a draw, bound at a dynamic offset) and its descriptor set.
+struct SkinnedResources {
+    ctx: Context,
+    set_layout: vk::DescriptorSetLayout,
+    layout: vk::PipelineLayout,
+    pool: vk::DescriptorPool,
+    set: vk::DescriptorSet,
+    joints: Buffer,
 }
 
 /// What instances of one draw share: the shape, and whether their transforms mirror
@@ -147,8 +166,9 @@ fn host_buffer(
 pub struct Renderer {
     ctx: Context,
     layout: vk::PipelineLayout,
-    single_view: vk::Pipeline,
-    multiview: Option<vk::Pipeline>,
+    single_view: Pipelines,
+    multiview: Option<Pipelines>,
+    skinned: SkinnedResources,
     vertices: Buffer,
     indices: Buffer,
     instances: Buffer,
@@ -193,21 +213,29 @@ impl Renderer {
             MemoryLocation::GpuOnly,
         )?;
         let device = ctx.device();
-        let push = [vk::PushConstantRange {
-            stage_flags: vk::ShaderStageFlags::VERTEX,
-            offset: 0,
-            size: 128,
-        }];
-        let layout_info = vk::PipelineLayoutCreateInfo::default().push_constant_ranges(&push);
+        let layout_info = vk::PipelineLayoutCreateInfo::default().push_constant_ranges(&PUSH);
         // SAFETY: valid create info.
         let layout = unsafe { device.create_pipeline_layout(&layout_info, None) }
             .vk("vkCreatePipelineLayout")?;
+        let skinned = match SkinnedResources::new(ctx) {
+            Ok(skinned) => skinned,
+            Err(error) => {
+                // SAFETY: nothing uses the layout yet.
+                unsafe { device.destroy_pipeline_layout(layout, None) };
+                return Err(error);
+            }
+        };
+        let none = Pipelines {
+            shapes: vk::Pipeline::null(),
+            skinned: vk::Pipeline::null(),
+        };
         // Owned from here, so a failure below releases what exists.
         let mut renderer = Renderer {
             ctx: ctx.clone(),
             layout,
-            single_view: vk::Pipeline::null(),
+            single_view: none,
             multiview: None,
+            skinned,
             vertices,
             indices,
             instances,
@@ -215,24 +243,25 @@ impl Renderer {
             sphere: MeshRange::of(&sphere, cube.indices.len(), cube.vertices.len()),
             color_format: options.color_format,
         };
-        let vertex = ShaderModule::new(ctx, spirv!("scene", "vs_single"))?;
         let fragment = ShaderModule::new(ctx, spirv!("scene", "fs_main"))?;
-        let desc = |vertex: &'_ ShaderModule<'_>, view_mask| {
+        let skinned_layout = renderer.skinned.layout;
+        let create = |vertex: &ShaderModule<'_>, entry: &std::ffi::CStr, view_mask, skinned| {
+            let (layout, bindings, attributes): (_, &[_], &[_]) = if skinned {
+                (skinned_layout, &SKINNED_BINDINGS, &SKINNED_ATTRIBUTES)
+            } else {
+                (layout, &BINDINGS, &ATTRIBUTES)
+            };
             create_pipeline(
                 ctx,
                 &PipelineDesc {
                     vertex,
-                    vertex_entry: if view_mask == 0 {
-                        c"vs_single"
-                    } else {
-                        c"vs_multiview"
-                    },
+                    vertex_entry: entry,
                     fragment: &fragment,
                     fragment_entry: c"fs_main",
                     layout,
                     vertex_input: vk::PipelineVertexInputStateCreateInfo::default()
-                        .vertex_binding_descriptions(&BINDINGS)
-                        .vertex_attribute_descriptions(&ATTRIBUTES),
+                        .vertex_binding_descriptions(bindings)
+                        .vertex_attribute_descriptions(attributes),
                     color_format: attachment,
                     depth_format: Some(ctx.device_info().depth_format),
                     view_mask,
@@ -240,10 +269,24 @@ impl Renderer {
                 },
             )
         };
-        renderer.single_view = desc(&vertex, 0)?;
+        let single = ShaderModule::new(ctx, spirv!("scene", "vs_single"))?;
+        let skinned_single = ShaderModule::new(ctx, spirv!("scene", "vs_skinned_single"))?;
+        let single_view = Pipelines {
+            shapes: create(&single, c"vs_single", 0, false)?,
+            skinned: create(&skinned_single, c"vs_skinned_single", 0, true)?,
+        };
+        renderer.single_view = single_view;
         if options.multiview && ctx.device_info().multiview {
-            let multiview_vertex = ShaderModule::new(ctx, spirv!("scene", "vs_multiview"))?;
-            renderer.multiview = Some(desc(&multiview_vertex, 0b11)?);
+            let multi = ShaderModule::new(ctx, spirv!("scene", "vs_multiview"))?;
+            let skinned_multi = ShaderModule::new(ctx, spirv!("scene", "vs_skinned_multiview"))?;
+            let shapes = create(&multi, c"vs_multiview", 0b11, false)?;
+            // Kept at once, so a failure creating the second still releases the first.
+            renderer.multiview = Some(Pipelines {
+                shapes,
+                skinned: vk::Pipeline::null(),
+            });
+            let skinned = create(&skinned_multi, c"vs_skinned_multiview", 0b11, true)?;
+            renderer.multiview = Some(Pipelines { shapes, skinned });
         }
         Ok(renderer)
     }
@@ -301,6 +344,20 @@ impl Renderer {
                 max: MAX_PRIMITIVES,
             });
         }
+        if scene.skinned.len() > MAX_SKINNED_DRAWS {
+            return Err(RenderError::TooManySkinnedDraws {
+                count: scene.skinned.len(),
+                max: MAX_SKINNED_DRAWS,
+            });
+        }
+        for draw in &scene.skinned {
+            draw.check()?;
+        }
+        let joint_blocks: Vec<[f32; 4]> = scene
+            .skinned
+            .iter()
+            .flat_map(|draw| draw.joint_block())
+            .collect();
         // One instanced draw per batch; the sort is stable, so the floor (last) is drawn after
         // the boxes in front of it and its hidden part fails the depth test early.
         instances.sort_by_key(|(key, _)| *key);
@@ -338,13 +395,45 @@ impl Renderer {
                     ),
                 );
             }
+            if !joint_blocks.is_empty() {
+                memory_barrier(
+                    device,
+                    cmd,
+                    (
+                        vk::PipelineStageFlags2::VERTEX_SHADER,
+                        vk::AccessFlags2::UNIFORM_READ,
+                    ),
+                    (
+                        vk::PipelineStageFlags2::ALL_TRANSFER,
+                        vk::AccessFlags2::TRANSFER_WRITE,
+                    ),
+                );
+                device.cmd_update_buffer(
+                    cmd,
+                    self.skinned.joints.buffer,
+                    0,
+                    as_bytes(&joint_blocks),
+                );
+                memory_barrier(
+                    device,
+                    cmd,
+                    (
+                        vk::PipelineStageFlags2::ALL_TRANSFER,
+                        vk::AccessFlags2::TRANSFER_WRITE,
+                    ),
+                    (
+                        vk::PipelineStageFlags2::VERTEX_SHADER,
+                        vk::AccessFlags2::UNIFORM_READ,
+                    ),
+                );
+            }
             transition(device, cmd, &begin_transitions(target));
             let passes: Vec<Pass> = match (self.multiview, layers) {
-                (Some(pipeline), 2) => vec![Pass {
+                (Some(pipelines), 2) => vec![Pass {
                     color: target.attachment_view.view,
                     depth: target.depth_view.view,
                     view_mask: 0b11,
-                    pipeline,
+                    pipelines,
                     views,
                 }],
                 _ => (0..layers as usize)
@@ -352,7 +441,7 @@ impl Renderer {
                         color: target.attachment_layer_views[layer].view,
                         depth: target.depth_layer_views[layer].view,
                         view_mask: 0,
-                        pipeline: self.single_view,
+                        pipelines: self.single_view,
                         views: &views[layer..=layer],
                     })
                     .collect(),
@@ -417,7 +506,11 @@ impl Renderer {
         unsafe {
             device.cmd_begin_rendering(cmd, &rendering);
             if !batches.is_empty() {
-                device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pass.pipeline);
+                device.cmd_bind_pipeline(
+                    cmd,
+                    vk::PipelineBindPoint::GRAPHICS,
+                    pass.pipelines.shapes,
+                );
                 set_viewport(device, cmd, extent);
                 device.cmd_push_constants(cmd, self.layout, vk::ShaderStageFlags::VERTEX, 0, &push);
                 device.cmd_bind_vertex_buffers(
@@ -443,7 +536,135 @@ impl Renderer {
                     );
                 }
             }
+            if !scene.skinned.is_empty() {
+                self.draw_skinned(cmd, scene, pass, extent, &push);
+            }
             device.cmd_end_rendering(cmd);
+        }
+    }
+}
+
+impl Renderer {
+    /// Draws the scene's skinned meshes, each with its joint block at its dynamic offset.
+    ///
+    /// # Safety
+    /// `cmd` is recording inside the pass's rendering.
+    unsafe fn draw_skinned(
+        &self,
+        cmd: vk::CommandBuffer,
+        scene: &Scene,
+        pass: &Pass<'_>,
+        extent: vk::Extent2D,
+        push: &[u8],
+    ) {
+        let device = self.ctx.device();
+        let layout = self.skinned.layout;
+        // SAFETY: per this function's contract; the meshes' buffers live in the scene.
+        unsafe {
+            device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pass.pipelines.skinned);
+            set_viewport(device, cmd, extent);
+            device.cmd_push_constants(cmd, layout, vk::ShaderStageFlags::VERTEX, 0, push);
+            // Skinning moves vertices rigidly (no mirroring): outside faces stay counter-clockwise.
+            device.cmd_set_front_face(cmd, vk::FrontFace::COUNTER_CLOCKWISE);
+            for (index, draw) in scene.skinned.iter().enumerate() {
+                device.cmd_bind_descriptor_sets(
+                    cmd,
+                    vk::PipelineBindPoint::GRAPHICS,
+                    layout,
+                    0,
+                    &[self.skinned.set],
+                    &[(index * JOINT_BLOCK) as u32],
+                );
+                device.cmd_bind_vertex_buffers(cmd, 0, &[draw.mesh.vertices.buffer], &[0]);
+                device.cmd_bind_index_buffer(
+                    cmd,
+                    draw.mesh.indices.buffer,
+                    0,
+                    vk::IndexType::UINT32,
+                );
+                device.cmd_draw_indexed(cmd, draw.mesh.index_count, 1, 0, 0, 0);
+            }
+        }
+    }
+}
+
+impl SkinnedResources {
+    fn new(ctx: &Context) -> Result<SkinnedResources> {
+        let device = ctx.device();
+        let joints = Buffer::new(
+            ctx,
+            "skinned joints",
+            (MAX_SKINNED_DRAWS * JOINT_BLOCK) as u64,
+            vk::BufferUsageFlags::UNIFORM_BUFFER | vk::BufferUsageFlags::TRANSFER_DST,
+            MemoryLocation::GpuOnly,
+        )?;
+        let binding = [vk::DescriptorSetLayoutBinding::default()
+            .binding(0)
+            .descriptor_type(vk::DescriptorType::UNIFORM_BUFFER_DYNAMIC)
+            .descriptor_count(1)
+            .stage_flags(vk::ShaderStageFlags::VERTEX)];
+        let mut this = SkinnedResources {
+            ctx: ctx.clone(),
+            set_layout: vk::DescriptorSetLayout::null(),
+            layout: vk::PipelineLayout::null(),
+            pool: vk::DescriptorPool::null(),
+            set: vk::DescriptorSet::null(),
+            joints,
+        };
+        // SAFETY: valid create infos; each object is kept at once, so Drop frees what exists.
+        unsafe {
+            let info = vk::DescriptorSetLayoutCreateInfo::default().bindings(&binding);
+            this.set_layout = device
+                .create_descriptor_set_layout(&info, None)
+                .vk("vkCreateDescriptorSetLayout")?;
+            let set_layouts = [this.set_layout];
+            let info = vk::PipelineLayoutCreateInfo::default()
+                .set_layouts(&set_layouts)
+                .push_constant_ranges(&PUSH);
+            this.layout = device
+                .create_pipeline_layout(&info, None)
+                .vk("vkCreatePipelineLayout")?;
+            let sizes = [vk::DescriptorPoolSize {
+                ty: vk::DescriptorType::UNIFORM_BUFFER_DYNAMIC,
+                descriptor_count: 1,
+            }];
+            let info = vk::DescriptorPoolCreateInfo::default()
+                .max_sets(1)
+                .pool_sizes(&sizes);
+            this.pool = device
+                .create_descriptor_pool(&info, None)
+                .vk("vkCreateDescriptorPool")?;
+            let info = vk::DescriptorSetAllocateInfo::default()
+                .descriptor_pool(this.pool)
+                .set_layouts(&set_layouts);
+            this.set = device
+                .allocate_descriptor_sets(&info)
+                .vk("vkAllocateDescriptorSets")?[0];
+            let buffer_info = [vk::DescriptorBufferInfo {
+                buffer: this.joints.buffer,
+                offset: 0,
+                range: JOINT_BLOCK as u64,
+            }];
+            let write = [vk::WriteDescriptorSet::default()
+                .dst_set(this.set)
+                .dst_binding(0)
+                .descriptor_type(vk::DescriptorType::UNIFORM_BUFFER_DYNAMIC)
+                .buffer_info(&buffer_info)];
+            device.update_descriptor_sets(&write, &[]);
+        }
+        Ok(this)
+    }
+}
+
+impl Drop for SkinnedResources {
+    fn drop(&mut self) {
+        let device = self.ctx.device();
+        // SAFETY: the owner guarantees the GPU is done with these objects; null handles are
+        // ignored by the destroy calls.
+        unsafe {
+            device.destroy_descriptor_pool(self.pool, None);
+            device.destroy_pipeline_layout(self.layout, None);
+            device.destroy_descriptor_set_layout(self.set_layout, None);
         }
     }
 }
@@ -453,14 +674,39 @@ impl Drop for Renderer {
         let device = self.ctx.device();
         // SAFETY: the owner guarantees the GPU is done with these objects.
         unsafe {
-            device.destroy_pipeline(self.single_view, None);
-            if let Some(pipeline) = self.multiview {
-                device.destroy_pipeline(pipeline, None);
+            for pipelines in [Some(self.single_view), self.multiview]
+                .into_iter()
+                .flatten()
+            {
+                device.destroy_pipeline(pipelines.shapes, None);
+                device.destroy_pipeline(pipelines.skinned, None);
             }
             device.destroy_pipeline_layout(self.layout, None);
         }
     }
 }
+
+/// Both eyes' view-projection matrices, for every vertex shader.
+const PUSH: [vk::PushConstantRange; 1] = [vk::PushConstantRange {
+    stage_flags: vk::ShaderStageFlags::VERTEX,
+    offset: 0,
+    size: 128,
+}];
+
+const SKINNED_BINDINGS: [vk::VertexInputBindingDescription; 1] =
+    [vk::VertexInputBindingDescription {
+        binding: 0,
+        stride: std::mem::size_of::<SkinnedVertex>() as u32,
+        input_rate: vk::VertexInputRate::VERTEX,
+    }];
+
+/// Position, normal, four joint indices, four weights.
+const SKINNED_ATTRIBUTES: [vk::VertexInputAttributeDescription; 4] = [
+    attribute(0, 0, 0, vk::Format::R32G32B32_SFLOAT),
+    attribute(1, 0, 12, vk::Format::R32G32B32_SFLOAT),
+    attribute(2, 0, 24, vk::Format::R16G16B16A16_UINT),
+    attribute(3, 0, 32, vk::Format::R32G32B32A32_SFLOAT),
+];
 
 const BINDINGS: [vk::VertexInputBindingDescription; 2] = [
     vk::VertexInputBindingDescription {

@@ -483,3 +483,146 @@ fn a_forced_device_that_does_not_exist_is_named() {
         "{message}"
     );
 }
+
+/// The cube [-1, 1]³ as a skinned mesh (four vertices a face, flat normals), every vertex
+/// bound to `joint`.
+fn skinned_cube(ctx: &Context, joint: u16) -> std::sync::Arc<SkinnedMesh> {
+    let (mut positions, mut normals, mut indices) = (Vec::new(), Vec::new(), Vec::new());
+    for axis in 0..3 {
+        for sign in [-1.0f32, 1.0] {
+            let mut n = Vec3::ZERO;
+            n[axis] = sign;
+            let (mut u, mut v) = (Vec3::ZERO, Vec3::ZERO);
+            u[(axis + 1) % 3] = 1.0;
+            v[(axis + 2) % 3] = 1.0;
+            if sign < 0.0 {
+                std::mem::swap(&mut u, &mut v);
+            }
+            let base = positions.len() as u32;
+            for (a, b) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
+                positions.push((n + u * a + v * b).to_array());
+                normals.push(n.to_array());
+            }
+            indices.extend([0, 1, 2, 0, 2, 3].map(|i| base + i));
+        }
+    }
+    let count = positions.len();
+    SkinnedMesh::new(
+        ctx,
+        &SkinnedMeshData {
+            positions: &positions,
+            normals: &normals,
+            joints: &vec![[joint, 0, 0, 0]; count],
+            weights: &vec![[1.0, 0.0, 0.0, 0.0]; count],
+            indices: &indices,
+        },
+    )
+    .expect("a skinned mesh")
+}
+
+/// A rigid motion as a dual quaternion (real, ½·t·real).
+fn motion(rotation: glam::Quat, translation: Vec3) -> [[f32; 4]; 2] {
+    let t = glam::Quat::from_xyzw(translation.x, translation.y, translation.z, 0.0);
+    [rotation.to_array(), (t * rotation * 0.5).to_array()]
+}
+
+#[test]
+fn a_skinned_mesh_moved_by_its_joint_draws_like_the_primitive_moved_so() {
+    let ctx = context();
+    let camera = StereoCamera::default();
+    let rotation = glam::Quat::from_rotation_y(0.6) * glam::Quat::from_rotation_x(0.3);
+    let place = Vec3::new(0.4, 1.1, -0.2);
+    let expected = Scene {
+        primitives: vec![Primitive {
+            shape: Shape::Box,
+            transform: Mat4::from_rotation_translation(rotation, place)
+                * Mat4::from_scale(Vec3::splat(1.0)),
+            color: RED,
+        }],
+        floor: None,
+        ..Scene::default()
+    };
+    // The mesh's joint 1 carries the cube; joint 0 is unused but present.
+    let skinned = Scene {
+        skinned: vec![SkinnedDraw {
+            mesh: skinned_cube(&ctx, 1),
+            motions: vec![
+                motion(glam::Quat::IDENTITY, Vec3::ZERO),
+                motion(rotation, place),
+            ],
+            colors: vec![BLUE, RED],
+            bounds: [place - Vec3::splat(1.8), place + Vec3::splat(1.8)],
+        }],
+        floor: None,
+        ..Scene::default()
+    };
+    for multiview in [true, false] {
+        let a = render(
+            &ctx,
+            Output::Pair,
+            (200, 150),
+            multiview,
+            &expected,
+            &camera,
+        );
+        let b = render(&ctx, Output::Pair, (200, 150), multiview, &skinned, &camera);
+        for (a, b) in a.iter().zip(&b) {
+            // The same formula on both sides: the same pixels.
+            assert!(
+                max_difference(a, b) <= 1,
+                "multiview {multiview}: the skinned cube differs"
+            );
+        }
+        // And the picture is not empty: the cube's colour is there.
+        let red = b[0]
+            .pixels
+            .chunks_exact(4)
+            .filter(|p| p[0] > 100 && p[2] < 60)
+            .count();
+        assert!(red > 500, "{red} red pixels");
+    }
+    assert_no_validation_errors(&ctx);
+}
+
+#[test]
+fn skinned_draws_are_checked() {
+    let ctx = context();
+    let mesh = skinned_cube(&ctx, 3);
+    assert_eq!(mesh.joint_count(), 4);
+    let short = Scene {
+        skinned: vec![SkinnedDraw {
+            mesh: mesh.clone(),
+            motions: vec![motion(glam::Quat::IDENTITY, Vec3::ZERO); 2],
+            colors: vec![RED; 4],
+            bounds: [Vec3::splat(-1.0), Vec3::splat(1.0)],
+        }],
+        ..Scene::default()
+    };
+    let mut renderer = OffscreenRenderer::new(
+        &ctx,
+        &OffscreenOptions {
+            width: 64,
+            height: 64,
+            output: Output::Mono,
+            multiview: true,
+        },
+    )
+    .expect("a renderer");
+    let error = renderer
+        .render(&short, &StereoCamera::default())
+        .expect_err("too few motions");
+    assert!(error.to_string().contains("4 joints"), "{error}");
+    let bad = SkinnedMesh::new(
+        &ctx,
+        &SkinnedMeshData {
+            positions: &[[0.0; 3]; 3],
+            normals: &[[0.0, 1.0, 0.0]; 3],
+            joints: &[[0; 4]; 3],
+            weights: &[[1.0, 0.0, 0.0, 0.0]; 3],
+            indices: &[0, 1, 3],
+        },
+    )
+    .expect_err("index 3 names no vertex");
+    assert!(bad.to_string().contains("index 3"), "{bad}");
+    assert_no_validation_errors(&ctx);
+}
