@@ -146,7 +146,7 @@ fn batches(instances: &[(BatchKey, InstanceData)]) -> Vec<Batch> {
 }
 
 /// A host-visible buffer holding `bytes` (small static data; CPU-visible memory is fine).
-fn host_buffer(
+pub(crate) fn host_buffer(
     ctx: &Context,
     what: &'static str,
     bytes: &[u8],

@@ -6,12 +6,11 @@ use std::sync::Arc;
 
 use ash::vk;
 use glam::Vec3;
-use gpu_allocator::MemoryLocation;
 
 use crate::context::Context;
 use crate::error::{RenderError, Result};
 use crate::memory::Buffer;
-use crate::renderer::as_bytes;
+use crate::renderer::{as_bytes, host_buffer};
 
 /// Joints one skinned draw may use.
 pub const MAX_JOINTS: usize = 64;
@@ -106,17 +105,7 @@ impl SkinnedMesh {
                 weights: data.weights[v],
             })
             .collect();
-        let upload = |what, bytes: &[u8], usage| -> Result<Buffer> {
-            let mut buffer = Buffer::new(
-                ctx,
-                what,
-                bytes.len() as u64,
-                usage,
-                MemoryLocation::CpuToGpu,
-            )?;
-            buffer.write(bytes);
-            Ok(buffer)
-        };
+        let upload = |what, bytes: &[u8], usage| host_buffer(ctx, what, bytes, usage);
         Ok(Arc::new(SkinnedMesh {
             vertices: upload(
                 "skinned vertices",
