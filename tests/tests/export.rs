@@ -77,6 +77,8 @@ struct Skeleton {
     joints: Vec<[u16; 4]>,
     weights: Vec<[f32; 4]>,
     inverse_bind: Vec<Mat4>,
+    /// COLOR_0, when the file has it.
+    colours: Option<Vec<[f32; 4]>>,
 }
 
 fn read_gltf(file: &Path) -> Skeleton {
@@ -128,6 +130,7 @@ fn read_gltf(file: &Path) -> Skeleton {
             .expect("inverse bind matrices")
             .map(|m| Mat4::from_cols_array_2d(&m))
             .collect(),
+        colours: None,
     };
     let animation = gltf.animations().next().expect("an animation");
     for channel in animation.channels() {
@@ -164,6 +167,7 @@ fn read_gltf(file: &Path) -> Skeleton {
         .expect("weights")
         .into_f32()
         .collect();
+    skeleton.colours = reader.read_colors(0).map(|c| c.into_rgba_f32().collect());
     skeleton
 }
 
@@ -421,6 +425,10 @@ fn the_exported_skin_deforms_as_the_body_poses_it() {
     let body = body::Body::new(profile.size.clone());
     let mesh = skin::skin_mesh(&body);
     assert_eq!(file.positions.len(), mesh.positions.len());
+    assert!(
+        file.colours.is_none(),
+        "the skin is one colour, its material's"
+    );
     let bind = skin::bind_pose(&body);
     let clip = animation::Clip::seed_walk();
     for frame in [0, 37, 90, 151] {
@@ -458,6 +466,18 @@ fn the_exported_mannequin_stands_on_the_floor_at_every_frame() {
     let glb = dir.path().join("mannequin.glb");
     export(&["--out", path(&glb), "--look", "mannequin"]);
     let file = read_gltf(&glb);
+    // Coloured as the renderer colours the parts: the two sides differ.
+    let colours = file.colours.as_ref().expect("vertex colours");
+    assert_eq!(colours.len(), file.positions.len());
+    let colour_of = |part: Part| {
+        let at = file
+            .joints
+            .iter()
+            .position(|j| j[0] as usize == part.index());
+        colours[at.expect("vertices of every part")]
+    };
+    assert_ne!(colour_of(Part::LUpperArm), colour_of(Part::RUpperArm));
+    assert_ne!(colour_of(Part::Head), colour_of(Part::Torso));
     for frame in 0..file.times.len() {
         let lowest = file
             .deformed(frame)

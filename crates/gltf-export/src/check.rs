@@ -26,6 +26,8 @@ pub enum ExportError {
         index: u32,
         vertices: usize,
     },
+    #[error("colour {at} is {colour:?}, expected RGBA components from 0 to 1")]
+    Colour { at: usize, colour: [f32; 4] },
     #[error("{what} {at} is not a finite number")]
     NotFinite { what: &'static str, at: usize },
     #[error("{what} {at} has length 0, expected a direction")]
@@ -101,6 +103,7 @@ pub(crate) fn check(scene: &Scene) -> Result<Checked, ExportError> {
         ("normals", mesh.normals.len()),
         ("joint sets", mesh.joints.len()),
         ("weight sets", mesh.weights.len()),
+        ("colours", mesh.colours.map_or(vertices, <[_]>::len)),
     ] {
         if count != vertices {
             return Err(ExportError::AttributeCount {
@@ -123,6 +126,18 @@ pub(crate) fn check(scene: &Scene) -> Result<Checked, ExportError> {
         });
     }
     finite("position", mesh.positions.iter().flatten().copied(), 3)?;
+    if let Some((at, colour)) = mesh
+        .colours
+        .into_iter()
+        .flatten()
+        .enumerate()
+        .find(|(_, c)| !c.iter().all(|v| (0.0..=1.0).contains(v)))
+    {
+        return Err(ExportError::Colour {
+            at,
+            colour: *colour,
+        });
+    }
     let normals = mesh
         .normals
         .iter()

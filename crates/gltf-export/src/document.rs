@@ -84,12 +84,19 @@ pub(crate) fn build(scene: &Scene, checked: &Checked) -> Result<(Root, Vec<u8>),
         },
         ..Default::default()
     });
-    let attributes = BTreeMap::from([
+    let mut attributes = BTreeMap::from([
         (Valid(Semantic::Positions), positions),
         (Valid(Semantic::Normals), normals),
         (Valid(Semantic::Joints(0)), joints),
         (Valid(Semantic::Weights(0)), weights),
     ]);
+    if let Some(colours) = mesh.colours {
+        let colours = buffer.push(
+            &mut root,
+            floats(colours, Type::Vec4, Some(BufferTarget::ArrayBuffer), false),
+        );
+        attributes.insert(Valid(Semantic::Colors(0)), colours);
+    }
     let mesh_index = root.push(gltf_json::Mesh {
         name: Some(scene.name.to_string()),
         primitives: vec![Primitive {

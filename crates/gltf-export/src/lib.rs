@@ -8,7 +8,7 @@
 //! and replaced whole, like the `.glb`). The document itself is built with `gltf-json`.
 //!
 //! What the file holds: one mesh (POSITION, NORMAL, JOINTS_0, WEIGHTS_0, triangle indices, one
-//! material), one skin over every joint (inverse bind matrices from the rest transforms: the
+//! material, COLOR_0 when given), one skin over every joint (inverse bind matrices from the rest transforms: the
 //! mesh is given in the rest pose), one node per joint in the given order (node `i` is joint
 //! `i`) and a mesh node at the scene's root, and at most one animation whose channels sample
 //! every frame (LINEAR).
@@ -34,6 +34,8 @@ pub struct Mesh<'a> {
     /// Non-negative; a vertex's weights are normalised to sum to 1 on export, a joint named
     /// twice is merged.
     pub weights: &'a [[f32; 4]],
+    /// Optional vertex colours, linear RGBA in [0, 1] (COLOR_0, multiplied by the material's).
+    pub colours: Option<&'a [[f32; 4]]>,
 }
 
 /// A joint of the skeleton: a node with its rest transform relative to its parent (for a root,

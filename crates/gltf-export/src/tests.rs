@@ -16,6 +16,7 @@ struct Tube {
     indices: Vec<u32>,
     joints: Vec<[u16; 4]>,
     weights: Vec<[f32; 4]>,
+    colours: Vec<[f32; 4]>,
 }
 
 fn tube() -> Tube {
@@ -25,6 +26,7 @@ fn tube() -> Tube {
         indices: Vec::new(),
         joints: Vec::new(),
         weights: Vec::new(),
+        colours: Vec::new(),
     };
     for ring in 0..RINGS {
         let y = 2.0 * ring as f32 / (RINGS - 1) as f32;
@@ -37,6 +39,7 @@ fn tube() -> Tube {
             // Joint 1 named twice on some vertices: the exporter merges.
             t.joints.push([0, 1, 1, 0]);
             t.weights.push([1.0 - upper, upper / 2.0, upper / 2.0, 0.0]);
+            t.colours.push([upper, 0.5, 1.0 - upper, 1.0]);
         }
     }
     for ring in 0..RINGS - 1 {
@@ -65,6 +68,7 @@ impl Tube {
             indices: &self.indices,
             joints: &self.joints,
             weights: &self.weights,
+            colours: Some(&self.colours),
         }
     }
 }
@@ -204,6 +208,8 @@ fn mesh_attributes_read_back_normalised_and_merged() {
     for normal in reader.read_normals().unwrap() {
         assert!((Vec3::from(normal).length() - 1.0).abs() < 1e-6);
     }
+    let colours: Vec<_> = reader.read_colors(0).unwrap().into_rgba_f32().collect();
+    assert_eq!(colours, tube.colours);
     let indices: Vec<_> = reader.read_indices().unwrap().into_u32().collect();
     assert_eq!(indices, tube.indices);
     let joints: Vec<_> = reader.read_joints(0).unwrap().into_u16().collect();
@@ -338,6 +344,10 @@ fn bad_scenes_are_refused_saying_what_and_where() {
     assert_eq!(
         error(&|t, _, _| t.positions[3][1] = f32::NAN),
         "position 3 is not a finite number"
+    );
+    assert_eq!(
+        error(&|t, _, _| t.colours[4][3] = 1.5),
+        "colour 4 is [0.0, 0.5, 1.0, 1.5], expected RGBA components from 0 to 1"
     );
     assert_eq!(
         error(&|t, _, _| t.normals[7] = [0.0; 3]),

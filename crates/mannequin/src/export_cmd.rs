@@ -53,6 +53,7 @@ pub fn run(args: ExportArgs) -> anyhow::Result<()> {
         bail!("{frame_count} frames at {rate} per second; one file holds at most {MAX_FRAMES_PER_PLAY}");
     }
     let mesh = args.look.mesh(&motion.body);
+    let colours = args.look.vertex_colours(&mesh);
     let joints = skeleton(&motion.body);
     let animation = sample(&motion, rate, frame_count);
     let scene = Scene {
@@ -63,6 +64,7 @@ pub fn run(args: ExportArgs) -> anyhow::Result<()> {
             indices: &mesh.indices,
             joints: &mesh.joints,
             weights: &mesh.weights,
+            colours: colours.as_deref(),
         },
         joints: &joints,
         animation: Some(&animation),

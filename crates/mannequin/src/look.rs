@@ -1,7 +1,7 @@
 //! How the body's surface looks: the smooth skin or the seed's boxes and spheres, as one skinned
 //! mesh in the bind pose (crates/skin).
 
-use body::Body;
+use body::{Body, Part};
 use skin::SkinnedMesh;
 
 #[derive(clap::ValueEnum, Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -21,11 +21,29 @@ impl Look {
         }
     }
 
-    /// A base colour for the surface (linear RGBA): a skin tone, or the mannequin's grey.
+    /// The surface's base colour (linear RGBA): a skin tone, or white under the mannequin's
+    /// vertex colours.
     pub fn colour(self) -> [f32; 4] {
         match self {
             Look::Skin => [0.8, 0.6, 0.5, 1.0],
-            Look::Mannequin => [0.6, 0.62, 0.66, 1.0],
+            Look::Mannequin => [1.0; 4],
+        }
+    }
+
+    /// Vertex colours for a mesh of this look: the mannequin's parts coloured as the renderer
+    /// colours their boxes (each vertex by its part); none for the skin.
+    pub fn vertex_colours(self, mesh: &SkinnedMesh) -> Option<Vec<[f32; 4]>> {
+        match self {
+            Look::Skin => None,
+            Look::Mannequin => Some(
+                mesh.joints
+                    .iter()
+                    .map(|joints| {
+                        let part = Part::ALL[usize::from(joints[0])];
+                        crate::scene::primitive_color(part, render::Shape::Box)
+                    })
+                    .collect(),
+            ),
         }
     }
 }
