@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Imports exported files into Blender (headless, its own glTF importer) and compares every bone
-# at every frame with `mannequin animate`: the seed's walk (skin and mannequin looks) and, when
-# the shared fixtures are there, CMU's 07_01 walk. Installs Debian's blender and numpy once.
+# at every frame with `mannequin animate`: the seed's walk (the mannequin, grounded as the body
+# grounds itself) and, when the shared fixtures are there, CMU's 07_01 walk (the skin, at the
+# capture's recorded height; on contact the skin is lifted onto its own surface, not animate's). Installs Debian's blender and numpy once.
 # By hand only (a 200 MB install): CI's validator and round-trip tests stand in for it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -21,8 +22,8 @@ check() { # FILE.glb|.gltf ANIMATE-ARGS…
     blender -b --factory-startup --python tools/blender/check_import.py -- "$file" "$out/frames.jsonl" \
         2>&1 | grep '^BLENDER-CHECK' || { echo "blender-check: $file failed" >&2; exit 1; }
 }
-"$bin" export --out "$out/walk-skin.glb" 2>/dev/null
-check "$out/walk-skin.glb" --frames 20
+"$bin" export --look mannequin --out "$out/walk-mannequin.glb" 2>/dev/null
+check "$out/walk-mannequin.glb" --frames 20
 "$bin" export --look mannequin --out "$out/walk-mannequin.gltf" 2>/dev/null
 check "$out/walk-mannequin.gltf" --frames 20
 capture="${MANNEQUIN_FIXTURES:-../shared/fixtures}/mocap/cmu-07_01-walk.bvh"

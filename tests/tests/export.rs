@@ -270,15 +270,16 @@ fn the_seed_walk_exports_valid_and_every_frame_matches_the_pose() {
     let dir = tempfile::tempdir().unwrap();
     let glb = dir.path().join("walk.glb");
     let gltf = dir.path().join("walk.gltf");
-    // The default look (the skin) as .glb, the mannequin's as .gltf.
-    export(&["--out", path(&glb)]);
+    // The mannequin, grounded as the body grounds itself (the skin is grounded on its own
+    // surface: see the skin's test below).
+    export(&["--out", path(&glb), "--look", "mannequin"]);
     export(&[
         "--out",
         path(&gltf),
-        "--frames",
-        "20",
         "--look",
         "mannequin",
+        "--frames",
+        "20",
     ]);
     assert_valid(&glb);
     assert_valid(&gltf);
@@ -286,7 +287,7 @@ fn the_seed_walk_exports_valid_and_every_frame_matches_the_pose() {
     for file in [&glb, &gltf] {
         let skeleton = read_gltf(file);
         assert!(
-            skeleton.triangles > 1000,
+            (1_000..10_000).contains(&skeleton.triangles),
             "{} triangles",
             skeleton.triangles
         );
@@ -413,14 +414,21 @@ fn bad_outputs_and_inputs_are_refused_and_existing_files_kept() {
     assert_eq!(names, ["bad.bvh", "mine.glb"], "no temporary files left");
 }
 
-/// The skin as the body poses it, by the crates' own formula (linear blend of part frames
-/// relative to the bind pose), against the file skinned as a viewer does.
+/// The skin (the default look) as the body poses it and the skin crate grounds it, by the
+/// crates' own formula (linear blend of part frames relative to the bind pose), against the file
+/// skinned as a viewer does; and on the floor at every frame.
 #[test]
-fn the_exported_skin_deforms_as_the_body_poses_it() {
+fn the_exported_skin_deforms_as_the_body_poses_it_and_stands_on_the_floor() {
     let dir = tempfile::tempdir().unwrap();
     let glb = dir.path().join("skin.glb");
     export(&["--out", path(&glb)]);
+    assert_valid(&glb);
     let file = read_gltf(&glb);
+    assert!(
+        (10_000..40_000).contains(&file.triangles),
+        "{} triangles",
+        file.triangles
+    );
     let profile = body::Profile::default();
     let body = body::Body::new(profile.size.clone());
     let mesh = skin::skin_mesh(&body);
@@ -435,6 +443,7 @@ fn the_exported_skin_deforms_as_the_body_poses_it() {
         let pose = clip.sample_frame(frame as u64, 20).clamped(&profile.limits);
         let mut posed = body::PosedBody::default();
         body.pose_into_grounded(&pose, clip.ground, &mut posed);
+        skin::ground(&mesh, &bind, &mut posed);
         let got = file.deformed(frame);
         let worst = mesh
             .positions
@@ -455,6 +464,18 @@ fn the_exported_skin_deforms_as_the_body_poses_it() {
             })
             .fold(0.0, f32::max);
         assert!(worst < TOLERANCE, "frame {frame}: a vertex {worst} away");
+    }
+    // Grounded on the dual-quaternion skin; a viewer's linear blend puts the same sole there.
+    for frame in 0..file.times.len() {
+        let lowest = file
+            .deformed(frame)
+            .iter()
+            .map(|p| p.y)
+            .fold(f32::MAX, f32::min);
+        assert!(
+            lowest.abs() < TOLERANCE,
+            "frame {frame}: the lowest point at y = {lowest}"
+        );
     }
 }
 

@@ -53,9 +53,12 @@ pub fn run(args: ExportArgs) -> anyhow::Result<()> {
         bail!("{frame_count} frames at {rate} per second; one file holds at most {MAX_FRAMES_PER_PLAY}");
     }
     let mesh = args.look.mesh(&motion.body);
+    let bind = skin::bind_pose(&motion.body);
     let colours = args.look.vertex_colours(&mesh);
     let joints = skeleton(&motion.body);
-    let animation = sample(&motion, rate, frame_count);
+    let animation = sample(&motion, rate, frame_count, |posed| {
+        args.look.ground(&mesh, &bind, motion.ground, posed)
+    });
     let scene = Scene {
         name: &motion.profile.name,
         mesh: Mesh {
@@ -110,13 +113,20 @@ fn skeleton(body: &Body) -> Vec<Joint> {
         .collect()
 }
 
-/// The motion's frames: the root's translation and every part's rotation, local to its parent.
-fn sample(motion: &Motion, rate: u32, frame_count: u64) -> Animation {
+/// The motion's frames: the root's translation and every part's rotation, local to its parent;
+/// `place` grounds each posed frame as the look stands.
+fn sample(
+    motion: &Motion,
+    rate: u32,
+    frame_count: u64,
+    place: impl Fn(&mut PosedBody),
+) -> Animation {
     let mut translations = Vec::with_capacity(frame_count as usize);
     let mut rotations = vec![Vec::with_capacity(frame_count as usize); Part::ALL.len()];
     let mut posed = PosedBody::default();
     for frame in 0..frame_count {
         motion.pose_into(frame, rate, &mut posed);
+        place(&mut posed);
         translations.push(posed.joint_position(Part::Base).to_array());
         for part in Part::ALL {
             rotations[part.index()].push(local(&posed, part).1.to_array());

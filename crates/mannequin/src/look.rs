@@ -1,7 +1,7 @@
 //! How the body's surface looks: the smooth skin or the seed's boxes and spheres, as one skinned
 //! mesh in the bind pose (crates/skin).
 
-use body::{Body, Part};
+use body::{Body, Ground, Part, PosedBody};
 use skin::SkinnedMesh;
 
 #[derive(clap::ValueEnum, Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -18,6 +18,21 @@ impl Look {
         match self {
             Look::Skin => skin::skin_mesh(body),
             Look::Mannequin => skin::mannequin_mesh(body),
+        }
+    }
+
+    /// Places a posed body as this look stands: the skin's deformed surface (dual-quaternion
+    /// skinned, as the renderer draws it) with its lowest point on the floor when the motion
+    /// grounds by contact; the mannequin exactly as the body grounds its boxes and spheres.
+    pub fn ground(
+        self,
+        mesh: &SkinnedMesh,
+        bind: &PosedBody,
+        ground: Ground,
+        posed: &mut PosedBody,
+    ) {
+        if self == Look::Skin && ground == Ground::Contact {
+            skin::ground(mesh, bind, posed);
         }
     }
 
