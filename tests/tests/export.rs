@@ -202,6 +202,14 @@ impl Skeleton {
             .collect()
     }
 
+    /// The lowest point of the mesh as a viewer skins it, at a frame.
+    fn lowest(&self, frame: usize) -> f32 {
+        self.deformed(frame)
+            .iter()
+            .map(|p| p.y)
+            .fold(f32::MAX, f32::min)
+    }
+
     /// Every joint's world matrix at an animation frame.
     fn worlds(&self, frame: usize) -> Vec<Mat4> {
         let local = |j: usize| {
@@ -466,17 +474,7 @@ fn the_exported_skin_deforms_as_the_body_poses_it_and_stands_on_the_floor() {
         assert!(worst < TOLERANCE, "frame {frame}: a vertex {worst} away");
     }
     // Grounded on the dual-quaternion skin; a viewer's linear blend puts the same sole there.
-    for frame in 0..file.times.len() {
-        let lowest = file
-            .deformed(frame)
-            .iter()
-            .map(|p| p.y)
-            .fold(f32::MAX, f32::min);
-        assert!(
-            lowest.abs() < TOLERANCE,
-            "frame {frame}: the lowest point at y = {lowest}"
-        );
-    }
+    assert_on_the_floor(&file);
 }
 
 /// The mannequin's boxes and spheres, skinned from the file, stand on the floor at every frame:
@@ -499,12 +497,13 @@ fn the_exported_mannequin_stands_on_the_floor_at_every_frame() {
     };
     assert_ne!(colour_of(Part::LUpperArm), colour_of(Part::RUpperArm));
     assert_ne!(colour_of(Part::Head), colour_of(Part::Torso));
+    assert_on_the_floor(&file);
+}
+
+/// The mesh's lowest point is on y = 0 at every frame.
+fn assert_on_the_floor(file: &Skeleton) {
     for frame in 0..file.times.len() {
-        let lowest = file
-            .deformed(frame)
-            .iter()
-            .map(|p| p.y)
-            .fold(f32::MAX, f32::min);
+        let lowest = file.lowest(frame);
         assert!(
             lowest.abs() < TOLERANCE,
             "frame {frame}: the lowest point at y = {lowest}"
