@@ -18,4 +18,4 @@ pub use pose::Pose;
 pub use profile::{Profile, ProfileError};
 pub use size::{BodySize, Measure};
 pub use skeleton::{Axis, Joint, Part, Side, JOINT_COUNT, PART_COUNT};
-pub use source::{read_text, InputError};
+pub use source::{read_bytes, read_text, InputError};

@@ -24,6 +24,16 @@ pub enum InputError {
 /// Reads a whole input file as text: a regular file (not a folder, device or pipe, which could
 /// hang or never end) of at most [`MAX_INPUT_BYTES`].
 pub fn read_text(path: &Path) -> Result<String, InputError> {
+    let bytes = read_bytes(path)?;
+    String::from_utf8(bytes).map_err(|e| InputError::NotText {
+        path: path.to_path_buf(),
+        offset: e.utf8_error().valid_up_to(),
+    })
+}
+
+/// Reads a whole input file as bytes (binary formats such as C3D), under the same rules as
+/// [`read_text`].
+pub fn read_bytes(path: &Path) -> Result<Vec<u8>, InputError> {
     let open_error = |error: std::io::Error| InputError::Open {
         path: path.to_path_buf(),
         message: io_message(&error),
@@ -43,10 +53,7 @@ pub fn read_text(path: &Path) -> Result<String, InputError> {
             bytes: bytes.len() as u64,
         });
     }
-    String::from_utf8(bytes).map_err(|e| InputError::NotText {
-        path: path.to_path_buf(),
-        offset: e.utf8_error().valid_up_to(),
-    })
+    Ok(bytes)
 }
 
 fn check_regular(path: &Path, metadata: &std::fs::Metadata) -> Result<(), InputError> {
