@@ -8,6 +8,7 @@ mod emitter_cmd;
 mod export_cmd;
 mod image_size;
 mod look;
+mod markers_cmd;
 mod motion;
 mod output;
 mod people;
@@ -43,6 +44,8 @@ enum Command {
     /// Body profiles: print the default, build one from stature, check a file.
     #[command(subcommand)]
     Body(body_cmd::BodyCommand),
+    /// Write the markers a motion carries on a body (virtual markers) as a TRC file.
+    Markers(markers_cmd::MarkersArgs),
     /// Render frames of the animated body to PNG (headless, mono or stereo).
     Render(render_cmd::RenderArgs),
     /// Open the interactive stereo viewer.
@@ -71,6 +74,7 @@ fn main() -> std::process::ExitCode {
         Command::Compare(args) => compare_cmd::run(args),
         Command::Convert(args) => convert_cmd::run(args),
         Command::Export(args) => export_cmd::run(args),
+        Command::Markers(args) => markers_cmd::run(args),
         Command::Render(args) => render_cmd::run(args),
         Command::View(args) => view::run(args),
         Command::Emitter(cmd) => emitter_cmd::run(cmd),
