@@ -510,3 +510,30 @@ fn assert_on_the_floor(file: &Skeleton) {
         );
     }
 }
+
+/// A clip of one key is a still pose: a one-frame animation, still valid.
+#[test]
+fn a_single_pose_exports_as_one_frame() {
+    let dir = tempfile::tempdir().unwrap();
+    let clip = dir.path().join("still.toml");
+    std::fs::write(
+        &clip,
+        "name = \"still\"\nrepeat = \"once\"\n\n[[key]]\ntime = 0.0\nl_hip = { x = -30.0 }\n",
+    )
+    .unwrap();
+    let gltf = dir.path().join("STILL.GLTF");
+    export(&[
+        "--clip",
+        path(&clip),
+        "--out",
+        path(&gltf),
+        "--look",
+        "mannequin",
+    ]);
+    assert_valid(&gltf);
+    let file = read_gltf(&gltf);
+    assert_eq!(file.times, [0.0]);
+    let expected = animate(&["--clip", path(&clip)]);
+    assert_eq!(expected.len(), 1);
+    assert!(largest_gap(&file, 0, &expected[0]) < TOLERANCE);
+}
