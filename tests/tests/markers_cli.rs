@@ -1,4 +1,4 @@
-//! `mannequin markers`: virtual markers of a motion on a body, as a TRC file.
+//! `mannequin markers` (virtual markers of a motion on a body, as a TRC file) and `mannequin ik`.
 
 use e2e::{assert_clean_failure, mannequin, stderr_of};
 use std::path::Path;
@@ -85,4 +85,107 @@ fn bad_arguments_are_refused_and_existing_files_kept() {
         "{wrong}"
     );
     assert!(!dir.path().join("a.trc").exists());
+}
+
+/// `mannequin ik`: virtual markers of the seed's walk solved back into a motion that plays.
+#[test]
+fn ik_solves_virtual_markers_into_a_motion_that_plays() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let trc = dir.path().join("walk.trc");
+    let made = mannequin(&["markers", "--set", "seed21", "--out", path(&trc)]);
+    assert!(made.status.success(), "{}", stderr_of(&made));
+    for name in ["walk.toml", "walk.bvh"] {
+        let out = dir.path().join(name);
+        let report = dir.path().join(format!("{name}.json"));
+        let run = mannequin(&[
+            "ik",
+            path(&trc),
+            "--set",
+            "seed21",
+            "--out",
+            path(&out),
+            "--report",
+            path(&report),
+        ]);
+        assert!(run.status.success(), "{}", stderr_of(&run));
+        let json: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&report).expect("report")).expect("JSON");
+        let frames = json["frames"].as_array().expect("frames");
+        assert_eq!(frames.len(), 160);
+        for key in [
+            "frame",
+            "time",
+            "rms_m",
+            "max_m",
+            "worst_marker",
+            "at_limit",
+            "markers_used",
+        ] {
+            assert!(frames[7].get(key).is_some(), "{key} in {}", frames[7]);
+        }
+        assert_eq!(frames[7]["markers_used"], 21);
+        // Exact markers of our own body, but the walk swings each hip to 35° where the range
+        // stops at 30°: the bounded fit stays inside and misses by about a millimetre there.
+        let rms = json["summary"]["rms_m"].as_f64().expect("rms_m");
+        assert!(rms < 3e-3, "{rms}");
+        let at_limit = frames[20]["at_limit"].as_array().expect("at_limit");
+        assert!(at_limit.iter().any(|j| j == "r_hip x"), "{at_limit:?}");
+        assert_eq!(json["summary"]["frames_failed"], 0);
+        let played = mannequin(&["animate", "--motion", path(&out)]);
+        assert!(played.status.success(), "{}", stderr_of(&played));
+        assert_eq!(String::from_utf8_lossy(&played.stdout).lines().count(), 160);
+    }
+}
+
+#[test]
+fn ik_refuses_bad_input_by_name() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let trc = dir.path().join("walk.trc");
+    assert!(
+        mannequin(&["markers", "--set", "seed21", "--out", path(&trc)])
+            .status
+            .success()
+    );
+    let out = dir.path().join("out.toml");
+    let missing = assert_clean_failure(&mannequin(&[
+        "ik",
+        "nonesuch.trc",
+        "--set",
+        "seed21",
+        "--out",
+        path(&out),
+    ]));
+    assert!(missing.contains("nonesuch.trc"), "{missing}");
+    let shared = assert_clean_failure(&mannequin(&[
+        "ik",
+        path(&trc),
+        "--set",
+        "gait2354",
+        "--out",
+        path(&out),
+    ]));
+    assert!(shared.contains("share 0 names"), "{shared}");
+    let extension = assert_clean_failure(&mannequin(&[
+        "ik",
+        path(&trc),
+        "--set",
+        "seed21",
+        "--out",
+        path(&dir.path().join("o.csv")),
+    ]));
+    assert!(
+        extension.contains("expected an output ending in .bvh or .toml"),
+        "{extension}"
+    );
+    std::fs::write(dir.path().join("bad.trc"), "PathFileType\t4\n").expect("write");
+    let cut = assert_clean_failure(&mannequin(&[
+        "ik",
+        path(&dir.path().join("bad.trc")),
+        "--set",
+        "seed21",
+        "--out",
+        path(&out),
+    ]));
+    assert!(cut.contains("bad.trc"), "{cut}");
+    assert!(!out.exists(), "nothing written");
 }

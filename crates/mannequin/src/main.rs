@@ -6,6 +6,7 @@ mod compare_cmd;
 mod convert_cmd;
 mod emitter_cmd;
 mod export_cmd;
+mod ik_cmd;
 mod image_size;
 mod look;
 mod markers_cmd;
@@ -44,6 +45,8 @@ enum Command {
     /// Body profiles: print the default, build one from stature, check a file.
     #[command(subcommand)]
     Body(body_cmd::BodyCommand),
+    /// Solve a marker file (TRC or C3D) into a motion of the body (inverse kinematics).
+    Ik(ik_cmd::IkArgs),
     /// Write the markers a motion carries on a body (virtual markers) as a TRC file.
     Markers(markers_cmd::MarkersArgs),
     /// Render frames of the animated body to PNG (headless, mono or stereo).
@@ -74,6 +77,7 @@ fn main() -> std::process::ExitCode {
         Command::Compare(args) => compare_cmd::run(args),
         Command::Convert(args) => convert_cmd::run(args),
         Command::Export(args) => export_cmd::run(args),
+        Command::Ik(args) => ik_cmd::run(args),
         Command::Markers(args) => markers_cmd::run(args),
         Command::Render(args) => render_cmd::run(args),
         Command::View(args) => view::run(args),

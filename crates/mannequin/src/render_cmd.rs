@@ -388,7 +388,7 @@ fn warn_if_uncomfortable(motion: &Motion, camera: &StereoCamera, args: &RenderAr
     }
 }
 
-fn progress_bar(frames: u64) -> indicatif::ProgressBar {
+pub(crate) fn progress_bar(frames: u64) -> indicatif::ProgressBar {
     if frames > 1 && std::io::stderr().is_terminal() {
         indicatif::ProgressBar::new(frames)
     } else {

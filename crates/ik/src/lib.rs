@@ -1,0 +1,13 @@
+//! Inverse kinematics: the joint angles of one person's body that best carry measured markers.
+//! Per frame a bounded Levenberg–Marquardt over the root's position and orientation and three
+//! angles at every joint (chest and toes included), with an analytic Jacobian, the person's
+//! joint ranges as hard bounds inside the solver, warm-started from the previous frame.
+//! Missing markers drop out; frames with too few are filled in and marked; nothing is NaN.
+
+pub mod model;
+pub mod solver;
+pub mod trial;
+
+pub use model::{Model, State, VARS};
+pub use solver::{Outcome, Settings, Solver};
+pub use trial::{solve_trial, FrameReport, IkError, Report, Solution, Status, Summary};

@@ -1,0 +1,357 @@
+//! The body as the solver sees it: the variables (the root's position and orientation, three
+//! angles per joint), their bounds from the person's joint limits, forward kinematics in f64
+//! and each marker's derivative with respect to every variable above it (the analytic
+//! Jacobian: a rotation about axis `a` at pivot `o` moves a point `m` by `a × (m − o)`).
+
+use body::{
+    Axis, Body, Ground, Joint, JointLimits, Part, Pose, PosedBody, JOINT_COUNT, PART_COUNT,
+};
+use glam::{DMat3, DQuat, DVec3, EulerRot, Vec3};
+use markers::PlacedSet;
+
+/// Root translation (3, metres), root rotation (3, a turn in radians about the world axes,
+/// always 0 at a state: the orientation itself is the state's quaternion), then x, y, z degrees
+/// of each joint in [`Joint::ALL`] order.
+pub const VARS: usize = 6 + 3 * JOINT_COUNT;
+const ROOT_ROTATION: usize = 3;
+const DEGREE: f64 = std::f64::consts::PI / 180.0;
+
+pub fn joint_var(joint: Joint, axis: Axis) -> usize {
+    6 + 3 * joint.index() + axis.index()
+}
+
+/// A pose in the solver's terms.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct State {
+    /// The base's displacement from its standing place (the pose's translation).
+    pub translation: DVec3,
+    pub root: DQuat,
+    /// Degrees, `3 * joint + axis`.
+    pub angles: [f64; 3 * JOINT_COUNT],
+}
+
+impl Default for State {
+    fn default() -> Self {
+        State {
+            translation: DVec3::ZERO,
+            root: DQuat::IDENTITY,
+            angles: [0.0; 3 * JOINT_COUNT],
+        }
+    }
+}
+
+impl State {
+    pub fn is_finite(&self) -> bool {
+        self.translation.is_finite()
+            && self.root.is_finite()
+            && self.angles.iter().all(|a| a.is_finite())
+    }
+
+    /// The pose to play: the root's orientation as the base's x-y-z degrees.
+    pub fn to_pose(&self) -> Pose {
+        let mut pose = Pose {
+            translation: self.translation.as_vec3(),
+            ..Pose::default()
+        };
+        let (x, y, z) = DMat3::from_quat(self.root).to_euler(EulerRot::XYZ);
+        pose.rotations[Part::Base.index()] = Vec3::new(
+            x.to_degrees() as f32,
+            y.to_degrees() as f32,
+            z.to_degrees() as f32,
+        );
+        for joint in Joint::ALL {
+            let a = &self.angles[3 * joint.index()..3 * joint.index() + 3];
+            pose.rotations[joint.child().index()] =
+                Vec3::new(a[0] as f32, a[1] as f32, a[2] as f32);
+        }
+        pose
+    }
+
+    /// The state of a pose (the inverse of [`State::to_pose`]).
+    pub fn from_pose(pose: &Pose) -> State {
+        let base = pose.rotations[Part::Base.index()].as_dvec3() * DEGREE;
+        let mut state = State {
+            translation: pose.translation.as_dvec3(),
+            root: DQuat::from_euler(EulerRot::XYZ, base.x, base.y, base.z),
+            ..State::default()
+        };
+        for joint in Joint::ALL {
+            for axis in Axis::ALL {
+                state.angles[3 * joint.index() + axis.index()] =
+                    f64::from(pose.angle(joint.child(), axis));
+            }
+        }
+        state
+    }
+
+    /// Between two states: positions and angles linearly, the orientation along the shorter arc.
+    pub fn lerp(&self, other: &State, t: f64) -> State {
+        let mut out = State {
+            translation: self.translation.lerp(other.translation, t),
+            root: self.root.slerp(other.root, t),
+            ..*self
+        };
+        for (o, (a, b)) in out
+            .angles
+            .iter_mut()
+            .zip(self.angles.iter().zip(&other.angles))
+        {
+            *o = a + (b - a) * t;
+        }
+        out
+    }
+}
+
+/// One marker on the model: its part, where on it, how much it counts.
+#[derive(Clone, Copy, Debug)]
+struct ModelMarker {
+    part: Part,
+    local: DVec3,
+    weight: f64,
+}
+
+/// Every part's world rotation and joint position for one state.
+#[derive(Clone, Debug)]
+pub struct Frames {
+    rotation: [DMat3; PART_COUNT],
+    origin: [DVec3; PART_COUNT],
+}
+
+pub struct Model {
+    offsets: [DVec3; PART_COUNT],
+    /// Where the base stands at rest with a zero translation (ground as captured).
+    base_rest: DVec3,
+    markers: Vec<ModelMarker>,
+    /// Bounds per variable: ±∞ for the root, the person's range for each joint axis.
+    pub lower: [f64; VARS],
+    pub upper: [f64; VARS],
+    /// Each part's ancestors, itself first, down to the base.
+    chains: [Vec<Part>; PART_COUNT],
+}
+
+impl Model {
+    /// Every joint's range is a hard bound here, whether or not the profile marks it `clamped`
+    /// (that flag decides what playback does with a motion from elsewhere).
+    pub fn new(body: &Body, limits: &JointLimits, set: &PlacedSet) -> Model {
+        let mut standing = PosedBody::default();
+        body.pose_into_grounded(&Pose::default(), Ground::Capture, &mut standing);
+        let mut lower = [f64::NEG_INFINITY; VARS];
+        let mut upper = [f64::INFINITY; VARS];
+        for joint in Joint::ALL {
+            for axis in Axis::ALL {
+                let range = limits.get(joint).range(axis);
+                lower[joint_var(joint, axis)] = f64::from(range.min);
+                upper[joint_var(joint, axis)] = f64::from(range.max);
+            }
+        }
+        Model {
+            offsets: Part::ALL.map(|p| body.rest_offset(p).as_dvec3()),
+            base_rest: standing.joint_position(Part::Base).as_dvec3(),
+            markers: set
+                .markers
+                .iter()
+                .map(|m| ModelMarker {
+                    part: m.part,
+                    local: m.local.as_dvec3(),
+                    weight: f64::from(m.weight),
+                })
+                .collect(),
+            lower,
+            upper,
+            chains: Part::ALL
+                .map(|part| std::iter::successors(Some(part), |p| p.parent()).collect()),
+        }
+    }
+
+    pub fn marker_count(&self) -> usize {
+        self.markers.len()
+    }
+
+    pub fn weight(&self, marker: usize) -> f64 {
+        self.markers[marker].weight
+    }
+
+    /// A variable that can move: the root's, and joint axes whose range is not a single value.
+    pub fn is_free(&self, var: usize) -> bool {
+        self.lower[var] < self.upper[var]
+    }
+
+    pub fn forward(&self, state: &State) -> Frames {
+        let mut frames = Frames {
+            rotation: [DMat3::IDENTITY; PART_COUNT],
+            origin: [DVec3::ZERO; PART_COUNT],
+        };
+        for part in Part::TOP_DOWN {
+            let i = part.index();
+            match (part.parent(), part.joint()) {
+                (Some(parent), Some(joint)) => {
+                    let p = parent.index();
+                    let a = &state.angles[3 * joint.index()..3 * joint.index() + 3];
+                    frames.rotation[i] = frames.rotation[p]
+                        * DMat3::from_euler(
+                            EulerRot::XYZ,
+                            a[0] * DEGREE,
+                            a[1] * DEGREE,
+                            a[2] * DEGREE,
+                        );
+                    frames.origin[i] = frames.origin[p] + frames.rotation[p] * self.offsets[i];
+                }
+                _ => {
+                    frames.rotation[i] = DMat3::from_quat(state.root);
+                    frames.origin[i] = self.base_rest + state.translation;
+                }
+            }
+        }
+        frames
+    }
+
+    /// A marker's world position.
+    pub fn marker_position(&self, frames: &Frames, marker: usize) -> DVec3 {
+        let m = &self.markers[marker];
+        frames.origin[m.part.index()] + frames.rotation[m.part.index()] * m.local
+    }
+
+    /// Calls `column(var, ∂position/∂var)` for every free variable that moves the marker at
+    /// world position `at`.
+    pub fn derivatives(
+        &self,
+        frames: &Frames,
+        state: &State,
+        marker: usize,
+        at: DVec3,
+        mut column: impl FnMut(usize, DVec3),
+    ) {
+        for &part in &self.chains[self.markers[marker].part.index()] {
+            let i = part.index();
+            let lever = at - frames.origin[i];
+            match (part.parent(), part.joint()) {
+                (Some(parent), Some(joint)) => {
+                    let basis = frames.rotation[parent.index()];
+                    let x_angle = state.angles[3 * joint.index()] * DEGREE;
+                    let axes = [
+                        basis.x_axis,
+                        basis.y_axis * x_angle.cos() + basis.z_axis * x_angle.sin(),
+                        frames.rotation[i].z_axis,
+                    ];
+                    for (k, axis) in axes.into_iter().enumerate() {
+                        let var = 6 + 3 * joint.index() + k;
+                        if self.is_free(var) {
+                            column(var, axis.cross(lever) * DEGREE);
+                        }
+                    }
+                }
+                _ => {
+                    for (k, axis) in [DVec3::X, DVec3::Y, DVec3::Z].into_iter().enumerate() {
+                        column(k, axis);
+                        column(ROOT_ROTATION + k, axis.cross(lever));
+                    }
+                }
+            }
+        }
+    }
+
+    /// `state` moved by `step` (a full variable vector), every joint angle kept inside its
+    /// bounds: the projection of the bounded solver.
+    pub fn stepped(&self, state: &State, step: &[f64; VARS]) -> State {
+        let mut out = *state;
+        out.translation += DVec3::new(step[0], step[1], step[2]);
+        let turn = DVec3::new(step[3], step[4], step[5]);
+        out.root = (DQuat::from_scaled_axis(turn) * state.root).normalize();
+        for (k, angle) in out.angles.iter_mut().enumerate() {
+            let var = 6 + k;
+            *angle = (*angle + step[var]).clamp(self.lower[var], self.upper[var]);
+        }
+        out
+    }
+
+    /// The closest state inside the bounds (a start from outside them).
+    pub fn projected(&self, state: &State) -> State {
+        self.stepped(state, &[0.0; VARS])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use body::Profile;
+
+    fn setup() -> (Body, Model) {
+        let profile = Profile::from_stature(1.75, "t").expect("profile");
+        let body = Body::new(profile.size.clone());
+        let set = markers::MarkerSet::named_or_file("gait2354").expect("set");
+        let model = Model::new(&body, &profile.limits, &set.place(&body));
+        (body, model)
+    }
+
+    fn some_state() -> State {
+        let mut pose = Pose {
+            translation: Vec3::new(0.3, -0.05, 1.0),
+            ..Pose::default()
+        };
+        pose.rotations[Part::Base.index()] = Vec3::new(10.0, 75.0, -5.0);
+        pose.set_angle(Part::LUpperLeg, Axis::X, -30.0);
+        pose.set_angle(Part::LUpperLeg, Axis::Z, 10.0);
+        pose.set_angle(Part::LLowerLeg, Axis::X, 45.0);
+        pose.set_angle(Part::Chest, Axis::Y, 20.0);
+        pose.set_angle(Part::RUpperArm, Axis::X, -60.0);
+        pose.set_angle(Part::RUpperArm, Axis::Y, 30.0);
+        // Every free angle strictly inside its range, so that finite differences are not cut.
+        pose.set_angle(Part::LLowerArm, Axis::X, -20.0);
+        pose.set_angle(Part::RLowerArm, Axis::X, -20.0);
+        pose.set_angle(Part::RLowerLeg, Axis::X, 10.0);
+        State::from_pose(&pose)
+    }
+
+    #[test]
+    fn forward_kinematics_matches_the_body() {
+        let (body, model) = setup();
+        let state = some_state();
+        let frames = model.forward(&state);
+        let mut posed = PosedBody::default();
+        body.pose_into_grounded(&state.to_pose(), Ground::Capture, &mut posed);
+        for part in Part::ALL {
+            let ours = frames.origin[part.index()];
+            let theirs = posed.joint_position(part).as_dvec3();
+            assert!(ours.distance(theirs) < 1e-5, "{part:?}: {ours} vs {theirs}");
+        }
+    }
+
+    #[test]
+    fn analytic_jacobian_matches_finite_differences() {
+        let (_, model) = setup();
+        let state = some_state();
+        let frames = model.forward(&state);
+        for marker in 0..model.marker_count() {
+            let at = model.marker_position(&frames, marker);
+            let mut checked = 0;
+            model.derivatives(&frames, &state, marker, at, |var, analytic| {
+                let h = if var < 6 { 1e-6 } else { 1e-4 };
+                let mut step = [0.0; VARS];
+                step[var] = h;
+                let plus =
+                    model.marker_position(&model.forward(&model.stepped(&state, &step)), marker);
+                step[var] = -h;
+                let minus =
+                    model.marker_position(&model.forward(&model.stepped(&state, &step)), marker);
+                let numeric = (plus - minus) / (2.0 * h);
+                assert!(
+                    analytic.distance(numeric) < 1e-6 * (1.0 + numeric.length()),
+                    "marker {marker} var {var}: {analytic} vs {numeric}"
+                );
+                checked += 1;
+            });
+            assert!(
+                checked >= 6,
+                "marker {marker}: {checked} derivatives checked"
+            );
+        }
+    }
+
+    #[test]
+    fn states_and_poses_convert_both_ways() {
+        let state = some_state();
+        let again = State::from_pose(&state.to_pose());
+        assert!(again.root.dot(state.root).abs() > 1.0 - 1e-9);
+        assert!(again.translation.distance(state.translation) < 1e-6);
+    }
+}
