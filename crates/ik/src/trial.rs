@@ -104,16 +104,9 @@ impl Solution {
 }
 
 /// Each set marker's position in every frame of the file (NaN where missing or unknown).
-fn measured_in_set_order(set: &MarkerSet, file: &Markers) -> (Vec<Vec<Vec3>>, Vec<String>) {
+fn measured_in_set_order(set: &MarkerSet, file: &Markers) -> Vec<Vec<Vec3>> {
     let matched = set.match_names(&file.names);
-    let unmatched = file
-        .names
-        .iter()
-        .zip(&matched)
-        .filter(|(_, m)| m.is_none())
-        .map(|(n, _)| n.clone())
-        .collect();
-    let frames = (0..file.frame_count())
+    (0..file.frame_count())
         .map(|f| {
             let mut row = vec![Vec3::NAN; set.markers.len()];
             for (p, m) in file.frame(f).iter().zip(&matched) {
@@ -123,8 +116,7 @@ fn measured_in_set_order(set: &MarkerSet, file: &Markers) -> (Vec<Vec<Vec3>>, Ve
             }
             row
         })
-        .collect();
-    (frames, unmatched)
+        .collect()
 }
 
 /// The first frame has no previous one: the body stands upright facing each of four headings,
@@ -174,13 +166,9 @@ pub fn solve_trial(
     let placed = set.place(body);
     let model = Model::new(body, limits, &placed);
     let mut solver = Solver::new(&model, Settings::default());
-    let (measured, unmatched) = measured_in_set_order(set, file);
-    let shared = set.markers.len() - {
-        let matched = set.match_names(&file.names);
-        (0..set.markers.len())
-            .filter(|i| !matched.contains(&Some(*i)))
-            .count()
-    };
+    let measured = measured_in_set_order(set, file);
+    let (unmatched, missing) = markers::set::unmatched(set, file);
+    let shared = set.markers.len() - missing.len();
     if shared < MIN_SEEN {
         return Err(IkError::TooFewShared {
             set: set.name.clone(),
