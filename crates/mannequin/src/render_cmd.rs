@@ -6,13 +6,16 @@ use std::str::FromStr;
 
 use anyhow::{bail, Context as _};
 use body::PosedBody;
+use glam::Vec3;
 use render::{
-    Context, ContextOptions, OffscreenOptions, OffscreenRenderer, Output, Screen, StereoCamera,
+    Context, ContextOptions, OffscreenOptions, OffscreenRenderer, Output, Scene, Screen,
+    StereoCamera,
 };
 
+use crate::look::Look;
 use crate::motion::{Motion, MotionArgs};
 use crate::output::{check_free, check_target, encode_png, Existing, Written};
-use crate::scene::{body_scene, default_camera};
+use crate::scene::{body_scene, default_camera, skin_color, skin_scene, SkinSurface};
 
 /// Frames per key interval (per clip second), the seed's FRAMES default.
 const FRAMES_PER_KEY: u32 = 20;
@@ -72,6 +75,9 @@ pub struct RenderArgs {
     /// Replace PNGs that already exist (by default an existing file is an error and is kept).
     #[arg(long)]
     pub overwrite: bool,
+    /// How the body looks: a smooth skin, or the seed's boxes and spheres.
+    #[arg(long, value_enum, default_value = "skin")]
+    pub look: Look,
 }
 
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -152,7 +158,6 @@ impl FromStr for FrameRange {
 
 pub fn run(args: RenderArgs) -> anyhow::Result<()> {
     let motion = Motion::load(&args.motion, FRAMES_PER_KEY)?;
-    let rate = motion.frames_per_second(FRAMES_PER_KEY);
     let output = args.stereo.output();
     let stature = motion.body.standing_height();
     let camera = camera(&args, stature)?;
@@ -172,18 +177,20 @@ pub fn run(args: RenderArgs) -> anyhow::Result<()> {
         },
     )
     .with_context(|| format!("--size {}x{}", args.size.width, args.size.height))?;
+    let surface = match args.look {
+        Look::Skin => Some(SkinSurface::new(&ctx, &motion.body)?),
+        Look::Mannequin => None,
+    };
     if output != Output::Mono {
-        warn_if_uncomfortable(&motion, &camera, &args, plan.frames.start);
+        warn_if_uncomfortable(&motion, surface.as_ref(), &camera, &args, plan.frames.start);
     }
     // Every file of this run, removed again (with a folder it made) if the run fails.
     let mut written = plan.start_writing()?;
     let progress = progress_bar(plan.frames.end - plan.frames.start);
-    let mut posed = PosedBody::default();
     for frame in plan.frames.clone() {
-        motion.pose_into(frame, rate, &mut posed);
-        let centre = motion.view_centre(&posed);
+        let (scene, centre) = frame_scene(&motion, surface.as_ref(), frame);
         let camera = StereoCamera { centre, ..camera };
-        let images = renderer.render(&body_scene(&motion.body, &posed, centre), &camera)?;
+        let images = renderer.render(&scene, &camera)?;
         for (image, path) in images.iter().zip(plan.paths(frame)) {
             let bytes = encode_png(image.width, image.height, &image.pixels)?;
             written.write(&path, &bytes, existing)?;
@@ -350,13 +357,36 @@ fn camera(args: &RenderArgs, stature: f32) -> anyhow::Result<StereoCamera> {
     Ok(camera)
 }
 
-/// A warning (not an error: the user may want it) when the scene's parallax would be
-/// uncomfortable on a typical monitor.
-fn warn_if_uncomfortable(motion: &Motion, camera: &StereoCamera, args: &RenderArgs, frame: u64) {
+/// The scene of one frame in the look asked for (the skin when `surface` is given), and the
+/// centre the view follows.
+fn frame_scene(motion: &Motion, surface: Option<&SkinSurface>, frame: u64) -> (Scene, Vec3) {
     let mut posed = PosedBody::default();
     motion.pose_into(frame, motion.frames_per_second(FRAMES_PER_KEY), &mut posed);
     let centre = motion.view_centre(&posed);
-    let scene = body_scene(&motion.body, &posed, centre);
+    let scene = match surface {
+        Some(surface) => skin_scene(
+            &motion.body,
+            surface,
+            &mut posed,
+            motion.ground,
+            centre,
+            |part| skin_color(part, &[]),
+        ),
+        None => body_scene(&motion.body, &posed, centre),
+    };
+    (scene, centre)
+}
+
+/// A warning (not an error: the user may want it) when the scene's parallax would be
+/// uncomfortable on a typical monitor.
+fn warn_if_uncomfortable(
+    motion: &Motion,
+    surface: Option<&SkinSurface>,
+    camera: &StereoCamera,
+    args: &RenderArgs,
+    frame: u64,
+) {
+    let (scene, centre) = frame_scene(motion, surface, frame);
     let camera = &StereoCamera { centre, ..*camera };
     let aspect = args.size.width as f32 / args.size.height as f32;
     // Side by side, each eye's image fills half the picture, and so half the screen.

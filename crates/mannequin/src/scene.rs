@@ -1,9 +1,11 @@
 //! The program's wiring from a posed body to the renderer's primitives: a colour per part,
 //! a floor and a camera sized to the body. Shared by `mannequin render` and the viewer.
 
-use body::{Axis, Body, Joint, Part, Pose, PosedBody, Range, Side};
+use std::sync::Arc;
+
+use body::{Axis, Body, Ground, Joint, Part, Pose, PosedBody, Range, Side};
 use glam::{Mat4, Quat, Vec3};
-use render::{Floor, Primitive, Scene, Shape, StereoCamera};
+use render::{Floor, Primitive, Scene, Shape, SkinnedDraw, StereoCamera};
 
 /// The seed's default body stands about this tall (model units); the renderer's default
 /// camera and floor are laid out for it and scale with other bodies.
@@ -71,18 +73,104 @@ pub fn painted_body_scene(
     centre: Vec3,
     paint: impl Fn(Part, Shape) -> [f32; 4],
 ) -> Scene {
-    let stature = body.standing_height();
-    let scale = stature / SEED_STATURE;
-    let floor = Floor::default();
     Scene {
         primitives: body_primitives(body, posed, paint).collect(),
-        floor: Some(Floor {
-            half_extent: floor.half_extent * scale,
-            checker: floor.checker * scale,
-            centre: [centre.x, centre.z],
-            ..floor
-        }),
+        floor: Some(body_floor(body, centre)),
         ..Scene::default()
+    }
+}
+
+/// The floor sized to the body's stature, centred under `centre`.
+fn body_floor(body: &Body, centre: Vec3) -> Floor {
+    let scale = body.standing_height() / SEED_STATURE;
+    let floor = Floor::default();
+    Floor {
+        half_extent: floor.half_extent * scale,
+        checker: floor.checker * scale,
+        centre: [centre.x, centre.z],
+        ..floor
+    }
+}
+
+/// The skin look's surface of one body: its mesh on the CPU (to ground and bound it, by the
+/// same formula the shader uses) and uploaded for the renderer.
+pub struct SkinSurface {
+    mesh: skin::SkinnedMesh,
+    bind: PosedBody,
+    gpu: Arc<render::SkinnedMesh>,
+}
+
+impl SkinSurface {
+    pub fn new(ctx: &render::Context, body: &Body) -> anyhow::Result<SkinSurface> {
+        let mesh = skin::skin_mesh(body);
+        let gpu = render::SkinnedMesh::new(
+            ctx,
+            &render::SkinnedMeshData {
+                positions: &mesh.positions,
+                normals: &mesh.normals,
+                joints: &mesh.joints,
+                weights: &mesh.weights,
+                indices: &mesh.indices,
+            },
+        )?;
+        Ok(SkinSurface {
+            bind: skin::bind_pose(body),
+            mesh,
+            gpu,
+        })
+    }
+
+    /// The skin deformed by `posed`, each part's skin in the colour `paint` gives it. With
+    /// `Ground::Contact`, `posed` is first lifted so the deformed skin's lowest point is on
+    /// y = 0 (the mannequin's primitives ground it otherwise).
+    pub fn draw(
+        &self,
+        posed: &mut PosedBody,
+        ground: Ground,
+        paint: impl Fn(Part) -> [f32; 4],
+    ) -> SkinnedDraw {
+        let motions = match ground {
+            Ground::Contact => skin::ground(&self.mesh, &self.bind, posed),
+            Ground::Capture => skin::joint_motions(&self.bind, posed),
+        };
+        let (positions, _) = skin::deform(&self.mesh, &motions);
+        let bounds = positions
+            .iter()
+            .fold([Vec3::MAX, Vec3::MIN], |[lo, hi], p| {
+                [lo.min(*p), hi.max(*p)]
+            });
+        SkinnedDraw {
+            mesh: self.gpu.clone(),
+            motions: motions.iter().map(|m| m.to_array()).collect(),
+            colors: Part::ALL.map(&paint).to_vec(),
+            bounds,
+        }
+    }
+}
+
+/// The skin look's scene: `surface` deformed by `posed` (grounded as `ground` says) on the
+/// body's floor.
+pub fn skin_scene(
+    body: &Body,
+    surface: &SkinSurface,
+    posed: &mut PosedBody,
+    ground: Ground,
+    centre: Vec3,
+    paint: impl Fn(Part) -> [f32; 4],
+) -> Scene {
+    Scene {
+        skinned: vec![surface.draw(posed, ground, paint)],
+        floor: Some(body_floor(body, centre)),
+        ..Scene::default()
+    }
+}
+
+/// The skin's colour (linear RGBA), and the violation colour for `tinted` parts.
+pub fn skin_color(part: Part, tinted: &[Part]) -> [f32; 4] {
+    if tinted.contains(&part) {
+        VIOLATION_COLOR
+    } else {
+        crate::look::Look::Skin.colour()
     }
 }
 

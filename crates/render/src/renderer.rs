@@ -83,8 +83,9 @@ struct Pipelines {
     skinned: vk::Pipeline,
 }
 
-/// What skinned draws need besides their pipelines: the joint blocks' uniform buffer (one
-/// block a draw, bound at a dynamic offset) and its descriptor set.
+/// The pipeline layout every pipeline shares (the views as push constants, the joint blocks'
+/// set), and what skinned draws need: the joint blocks' uniform buffer (one block a draw, bound
+/// at a dynamic offset) and its descriptor set.
 struct SkinnedResources {
     ctx: Context,
     set_layout: vk::DescriptorSetLayout,
@@ -165,7 +166,6 @@ pub(crate) fn host_buffer(
 
 pub struct Renderer {
     ctx: Context,
-    layout: vk::PipelineLayout,
     single_view: Pipelines,
     multiview: Option<Pipelines>,
     skinned: SkinnedResources,
@@ -212,19 +212,7 @@ impl Renderer {
             vk::BufferUsageFlags::VERTEX_BUFFER | vk::BufferUsageFlags::TRANSFER_DST,
             MemoryLocation::GpuOnly,
         )?;
-        let device = ctx.device();
-        let layout_info = vk::PipelineLayoutCreateInfo::default().push_constant_ranges(&PUSH);
-        // SAFETY: valid create info.
-        let layout = unsafe { device.create_pipeline_layout(&layout_info, None) }
-            .vk("vkCreatePipelineLayout")?;
-        let skinned = match SkinnedResources::new(ctx) {
-            Ok(skinned) => skinned,
-            Err(error) => {
-                // SAFETY: nothing uses the layout yet.
-                unsafe { device.destroy_pipeline_layout(layout, None) };
-                return Err(error);
-            }
-        };
+        let skinned = SkinnedResources::new(ctx)?;
         let none = Pipelines {
             shapes: vk::Pipeline::null(),
             skinned: vk::Pipeline::null(),
@@ -232,7 +220,6 @@ impl Renderer {
         // Owned from here, so a failure below releases what exists.
         let mut renderer = Renderer {
             ctx: ctx.clone(),
-            layout,
             single_view: none,
             multiview: None,
             skinned,
@@ -244,12 +231,12 @@ impl Renderer {
             color_format: options.color_format,
         };
         let fragment = ShaderModule::new(ctx, spirv!("scene", "fs_main"))?;
-        let skinned_layout = renderer.skinned.layout;
+        let layout = renderer.skinned.layout;
         let create = |vertex: &ShaderModule<'_>, entry: &std::ffi::CStr, view_mask, skinned| {
-            let (layout, bindings, attributes): (_, &[_], &[_]) = if skinned {
-                (skinned_layout, &SKINNED_BINDINGS, &SKINNED_ATTRIBUTES)
+            let (bindings, attributes): (&[_], &[_]) = if skinned {
+                (&SKINNED_BINDINGS, &SKINNED_ATTRIBUTES)
             } else {
-                (layout, &BINDINGS, &ATTRIBUTES)
+                (&BINDINGS, &ATTRIBUTES)
             };
             create_pipeline(
                 ctx,
@@ -428,7 +415,11 @@ impl Renderer {
                 );
             }
             transition(device, cmd, &begin_transitions(target));
-            let passes: Vec<Pass> = match (self.multiview, layers) {
+            // Scenes with skinned meshes are drawn one pass an eye: on lavapipe, a multiview pass
+            // with them loses the second eye's floor (not understood yet; two passes cost the
+            // same there, see docs/BENCHMARKS.md).
+            let multiview = self.multiview.filter(|_| scene.skinned.is_empty());
+            let passes: Vec<Pass> = match (multiview, layers) {
                 (Some(pipelines), 2) => vec![Pass {
                     color: target.attachment_view.view,
                     depth: target.depth_view.view,
@@ -505,14 +496,17 @@ impl Renderer {
         // SAFETY: per this function's contract.
         unsafe {
             device.cmd_begin_rendering(cmd, &rendering);
+            // One layout for every pipeline, so the views are pushed once a pass (lavapipe's
+            // multiview loses the second eye's floor when pushed again under another layout).
+            set_viewport(device, cmd, extent);
+            let layout = self.skinned.layout;
+            device.cmd_push_constants(cmd, layout, vk::ShaderStageFlags::VERTEX, 0, &push);
             if !batches.is_empty() {
                 device.cmd_bind_pipeline(
                     cmd,
                     vk::PipelineBindPoint::GRAPHICS,
                     pass.pipelines.shapes,
                 );
-                set_viewport(device, cmd, extent);
-                device.cmd_push_constants(cmd, self.layout, vk::ShaderStageFlags::VERTEX, 0, &push);
                 device.cmd_bind_vertex_buffers(
                     cmd,
                     0,
@@ -537,7 +531,7 @@ impl Renderer {
                 }
             }
             if !scene.skinned.is_empty() {
-                self.draw_skinned(cmd, scene, pass, extent, &push);
+                self.draw_skinned(cmd, scene, pass);
             }
             device.cmd_end_rendering(cmd);
         }
@@ -549,21 +543,12 @@ impl Renderer {
     ///
     /// # Safety
     /// `cmd` is recording inside the pass's rendering.
-    unsafe fn draw_skinned(
-        &self,
-        cmd: vk::CommandBuffer,
-        scene: &Scene,
-        pass: &Pass<'_>,
-        extent: vk::Extent2D,
-        push: &[u8],
-    ) {
+    unsafe fn draw_skinned(&self, cmd: vk::CommandBuffer, scene: &Scene, pass: &Pass<'_>) {
         let device = self.ctx.device();
         let layout = self.skinned.layout;
         // SAFETY: per this function's contract; the meshes' buffers live in the scene.
         unsafe {
             device.cmd_bind_pipeline(cmd, vk::PipelineBindPoint::GRAPHICS, pass.pipelines.skinned);
-            set_viewport(device, cmd, extent);
-            device.cmd_push_constants(cmd, layout, vk::ShaderStageFlags::VERTEX, 0, push);
             // Skinning moves vertices rigidly (no mirroring): outside faces stay counter-clockwise.
             device.cmd_set_front_face(cmd, vk::FrontFace::COUNTER_CLOCKWISE);
             for (index, draw) in scene.skinned.iter().enumerate() {
@@ -681,7 +666,6 @@ impl Drop for Renderer {
                 device.destroy_pipeline(pipelines.shapes, None);
                 device.destroy_pipeline(pipelines.skinned, None);
             }
-            device.destroy_pipeline_layout(self.layout, None);
         }
     }
 }
