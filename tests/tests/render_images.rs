@@ -1,5 +1,6 @@
 //! `mannequin render` against reference images (tests/reference/), with a tolerance: mono, a
-//! stereo pair and an anaglyph, at two poses of the seed's walk. Also: the same inputs give the
+//! stereo pair and an anaglyph of the mannequin look, mono and a pair of the skin, at two poses
+//! of the seed's walk. Also: the same inputs give the
 //! same pixels, and --frames writes a numbered sequence.
 
 mod render_support;
@@ -9,37 +10,45 @@ use render_support::{compare_with_reference, read_png, render};
 const SIZE: &str = "240x160";
 /// Two poses: the initial pose and mid-stride with a turn, so the stride shows in depth.
 const POSES: [(&str, &str, &str); 2] = [("f0", "0", "0"), ("f50", "50", "30")];
+/// Each look and the prefix of its reference images.
+const LOOKS: [(&str, &str); 2] = [("mannequin", "render-"), ("skin", "render-skin-")];
 
 #[test]
 fn mono_matches_the_references() {
     let dir = tempfile::tempdir().unwrap();
-    for (name, frame, turn) in POSES {
-        let out = dir.path().join(format!("mono-{name}.png"));
-        render(
-            &[
-                "--stereo", "mono", "--size", SIZE, "--frame", frame, "--turn", turn,
-            ],
-            &out,
-        );
-        compare_with_reference(&out, &format!("render-mono-{name}.png"));
+    for (look, prefix) in LOOKS {
+        for (name, frame, turn) in POSES {
+            let out = dir.path().join(format!("{look}-mono-{name}.png"));
+            render(
+                &[
+                    "--stereo", "mono", "--size", SIZE, "--frame", frame, "--turn", turn, "--look",
+                    look,
+                ],
+                &out,
+            );
+            compare_with_reference(&out, &format!("{prefix}mono-{name}.png"));
+        }
     }
 }
 
 #[test]
 fn a_pair_matches_the_references() {
     let dir = tempfile::tempdir().unwrap();
-    for (name, frame, turn) in POSES {
-        let out = dir.path().join(format!("pair-{name}.png"));
-        render(
-            &[
-                "--stereo", "pair", "--size", SIZE, "--frame", frame, "--turn", turn,
-            ],
-            &out,
-        );
-        assert!(!out.exists(), "a pair writes two files, not PATH itself");
-        for eye in ["left", "right"] {
-            let path = dir.path().join(format!("pair-{name}-{eye}.png"));
-            compare_with_reference(&path, &format!("render-pair-{name}-{eye}.png"));
+    for (look, prefix) in LOOKS {
+        for (name, frame, turn) in POSES {
+            let out = dir.path().join(format!("{look}-pair-{name}.png"));
+            render(
+                &[
+                    "--stereo", "pair", "--size", SIZE, "--frame", frame, "--turn", turn, "--look",
+                    look,
+                ],
+                &out,
+            );
+            assert!(!out.exists(), "a pair writes two files, not PATH itself");
+            for eye in ["left", "right"] {
+                let path = dir.path().join(format!("{look}-pair-{name}-{eye}.png"));
+                compare_with_reference(&path, &format!("{prefix}pair-{name}-{eye}.png"));
+            }
         }
     }
 }
@@ -51,7 +60,16 @@ fn the_anaglyph_matches_the_references() {
         let out = dir.path().join(format!("anaglyph-{name}.png"));
         render(
             &[
-                "--stereo", "anaglyph", "--size", SIZE, "--frame", frame, "--turn", turn,
+                "--stereo",
+                "anaglyph",
+                "--size",
+                SIZE,
+                "--frame",
+                frame,
+                "--turn",
+                turn,
+                "--look",
+                "mannequin",
             ],
             &out,
         );
@@ -75,8 +93,18 @@ fn the_same_inputs_give_the_same_pixels() {
 #[test]
 fn two_passes_give_the_same_pair_as_multiview() {
     let dir = tempfile::tempdir().unwrap();
+    // The mannequin look: the skin is always drawn one pass an eye.
     render(
-        &["--stereo", "pair", "--size", "200x120", "--frame", "33"],
+        &[
+            "--stereo",
+            "pair",
+            "--size",
+            "200x120",
+            "--frame",
+            "33",
+            "--look",
+            "mannequin",
+        ],
         &dir.path().join("mv.png"),
     );
     render(
@@ -88,6 +116,8 @@ fn two_passes_give_the_same_pair_as_multiview() {
             "--frame",
             "33",
             "--two-passes",
+            "--look",
+            "mannequin",
         ],
         &dir.path().join("tp.png"),
     );

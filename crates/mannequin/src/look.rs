@@ -40,7 +40,9 @@ impl Look {
     /// vertex colours.
     pub fn colour(self) -> [f32; 4] {
         match self {
-            Look::Skin => [0.8, 0.6, 0.5, 1.0],
+            // Saturated enough to stand apart from the grey floor (the render tests find the
+            // body by its colour).
+            Look::Skin => [0.62, 0.33, 0.22, 1.0],
             Look::Mannequin => [1.0; 4],
         }
     }
