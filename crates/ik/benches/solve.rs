@@ -21,7 +21,9 @@ fn noisy_walk(body: &Body, set: &MarkerSet) -> Markers {
     // A cheap deterministic jitter of ±5 mm per coordinate.
     let mut state = 0x9e37_79b9_7f4a_7c15u64;
     let mut jitter = || {
-        state = state.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
+        state = state
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1);
         ((state >> 40) as f32 / (1u64 << 24) as f32 - 0.5) * 0.01
     };
     let positions = (0..clean.frame_count())
