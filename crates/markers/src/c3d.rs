@@ -131,7 +131,12 @@ fn parameters<'a>(
                 .iter()
                 .map(|&d| usize::from(d))
                 .collect();
-            let size = usize::from(kind.unsigned_abs()) * dimensions.iter().product::<usize>();
+            // Up to 255 dimensions of up to 255 each: the product can overflow; such a size
+            // is past the end of any file anyway.
+            let size = dimensions
+                .iter()
+                .try_fold(usize::from(kind.unsigned_abs()), |a, &d| a.checked_mul(d))
+                .unwrap_or(usize::MAX);
             let data = file.slice(body + 2 + count, size, &format!("parameter {name}"))?;
             found.push((
                 id,
@@ -254,7 +259,7 @@ pub fn parse(bytes: &[u8], path: &Path, up: Option<UpAxis>) -> Result<Markers, M
         .number("POINT", "DATA_START")
         .map_or(data_block, |b| b as usize)
         .saturating_sub(1)
-        * BLOCK;
+        .saturating_mul(BLOCK);
     if !(rate.is_finite() && rate > 0.0) {
         return Err(file.error(format!(
             "POINT:RATE is {rate}, expected frames per second above 0"
@@ -265,8 +270,11 @@ pub fn parse(bytes: &[u8], path: &Path, up: Option<UpAxis>) -> Result<Markers, M
             "POINT:SCALE is {scale}, expected a number other than 0"
         )));
     }
-    if points == 0 {
-        return Err(file.error("POINT:USED is 0, expected at least one marker".into()));
+    if points == 0 || points > usize::from(u16::MAX) {
+        return Err(file.error(format!(
+            "POINT:USED is {points}, expected 1 to {} markers",
+            u16::MAX
+        )));
     }
     let units = parameters.strings("POINT", "UNITS");
     let units = units.first().map_or("mm", String::as_str);
