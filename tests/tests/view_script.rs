@@ -878,3 +878,64 @@ fn a_ghost_keeps_the_eyes_alternating() {
         "{stats}"
     );
 }
+
+/// The mannequin's torso blue, which the skin does not have.
+fn torso_blue(r: f32, g: f32, b: f32) -> bool {
+    b > 100.0 && b > 1.6 * r && b > 1.3 * g
+}
+
+/// Skin tone: red over green over blue.
+fn skin_tone(r: f32, g: f32, b: f32) -> bool {
+    r > 100.0 && g > 0.45 * r && g < 0.9 * r && b < 0.85 * g
+}
+
+#[test]
+fn the_look_command_switches_between_skin_and_mannequin_and_the_skin_follows_the_size() {
+    let dir = tempfile::tempdir().unwrap();
+    let script = write_script(
+        dir.path(),
+        "stereo mode mono
+pause
+wait 2
+screenshot skin.png
+look mannequin
+wait 2
+screenshot mannequin.png
+look skin
+size up_leg_width 0.34
+wait 2
+screenshot wide.png
+look plastic
+",
+    );
+    let (stats, stderr) = view_ok(
+        &["--script", &script, "--exit-after-frames", "20"],
+        dir.path(),
+    );
+    let errors = stats["script_errors"].as_array().unwrap();
+    assert_eq!(errors.len(), 1, "only `look plastic` is refused: {stats}");
+    assert!(
+        stderr.contains("`look` expects skin or mannequin"),
+        "{stderr}"
+    );
+    let skin = read_png(&dir.path().join("skin.png"));
+    let mannequin = read_png(&dir.path().join("mannequin.png"));
+    let wide = read_png(&dir.path().join("wide.png"));
+    assert!(
+        count_pixels(&skin, skin_tone) > 2000,
+        "the default look is the skin"
+    );
+    assert_eq!(
+        count_pixels(&skin, torso_blue),
+        0,
+        "the skin has no blue torso"
+    );
+    assert!(
+        count_pixels(&mannequin, torso_blue) > 1000,
+        "the mannequin's torso"
+    );
+    assert!(
+        count_pixels(&wide, skin_tone) > count_pixels(&skin, skin_tone) + 300,
+        "wider thighs: more skin"
+    );
+}

@@ -95,6 +95,8 @@ fn body_floor(body: &Body, centre: Vec3) -> Floor {
 /// The skin look's surface of one body: its mesh on the CPU (to ground and bound it, by the
 /// same formula the shader uses) and uploaded for the renderer.
 pub struct SkinSurface {
+    /// The measures the skin was made for.
+    size: body::BodySize,
     mesh: skin::SkinnedMesh,
     bind: PosedBody,
     gpu: Arc<render::SkinnedMesh>,
@@ -114,10 +116,16 @@ impl SkinSurface {
             },
         )?;
         Ok(SkinSurface {
+            size: body.size().clone(),
             bind: skin::bind_pose(body),
             mesh,
             gpu,
         })
+    }
+
+    /// Whether the skin was made for a body of these measures.
+    pub fn fits(&self, body: &Body) -> bool {
+        self.size == *body.size()
     }
 
     /// The skin deformed by `posed`, each part's skin in the colour `paint` gives it. With

@@ -31,10 +31,14 @@ use super::publish::{Publisher, Refresh};
 use super::script::Script;
 use super::stats::{CpuTimes, FramePhases, RunFacts, ScriptError, Stats};
 use super::ViewArgs;
+use crate::look::Look;
 use crate::motion::Motion;
 use crate::output::{check_target, write_file, Existing};
 use crate::people::{same_name, Library, Saved};
-use crate::scene::{default_camera, painted_body_scene, range_arc, tinted_body_scene};
+use crate::scene::{
+    default_camera, painted_body_scene, range_arc, skin_color, skin_scene, tinted_body_scene,
+    SkinSurface,
+};
 
 /// What the ghost's commands say without one.
 const NO_GHOST: &str =
@@ -93,6 +97,10 @@ struct App {
     ui_repaint_at: Option<Instant>,
     modifiers: ModifiersState,
     posed: PosedBody,
+    /// The skin look's surface (made for the current measures when first drawn), and the one
+    /// it replaced, kept until the next replacement so no frame in flight loses its mesh.
+    skin: Option<SkinSurface>,
+    retired_skin: Option<SkinSurface>,
     /// The floor point the view is centred on (it follows a travelling body).
     view_centre: glam::Vec3,
     scene: Scene,
@@ -181,6 +189,8 @@ impl App {
             ui_repaint_at: None,
             modifiers: ModifiersState::empty(),
             posed: PosedBody::default(),
+            skin: None,
+            retired_skin: None,
             view_centre: glam::Vec3::ZERO,
             scene: Scene::default(),
             pairs_shown: 0,
@@ -364,6 +374,7 @@ impl App {
             }
             self.last_pair = now;
             self.pairs_shown += 1;
+            self.refresh_skin()?;
             self.scene = self.pose_scene();
         }
         let camera = self.camera(mode, extent);
@@ -378,6 +389,7 @@ impl App {
         };
         let repaint_due = self.ui_repaint_at.is_some_and(|at| at <= scene_done);
         if self.ui_dirty || repaint_due || self.ui.is_none() {
+            self.menus.look = self.args.look;
             let (ui, repaint_after) = draw_menus(
                 windowed,
                 &mut self.menus,
@@ -441,6 +453,25 @@ impl App {
         Ok(())
     }
 
+    /// With the skin look, makes the skin for the body's measures if it has none for them yet
+    /// (at start, after a size change): generated and uploaded within the frame.
+    fn refresh_skin(&mut self) -> anyhow::Result<()> {
+        if self.args.look != Look::Skin
+            || self
+                .skin
+                .as_ref()
+                .is_some_and(|s| s.fits(&self.motion.body))
+        {
+            return Ok(());
+        }
+        let Some(windowed) = self.windowed.as_ref() else {
+            return Ok(());
+        };
+        let surface = SkinSurface::new(windowed.gpu.context(), &self.motion.body)?;
+        self.retired_skin = self.skin.replace(surface);
+        Ok(())
+    }
+
     /// The body at the current frame, its parts outside their limits tinted, and the range
     /// the joint limits dialog (or the script) is looking at.
     fn pose_scene(&mut self) -> Scene {
@@ -451,10 +482,28 @@ impl App {
         self.motion.place(&pose, &mut self.posed);
         self.view_centre = self.motion.view_centre(&self.posed);
         let tinted: Vec<Part> = limits.violated_by(&sampled).map(Joint::child).collect();
-        let (body, posed, centre) = (&self.motion.body, &self.posed, self.view_centre);
-        let mut scene = match self.ghost.as_ref().filter(|ghost| ghost.heat_shown) {
-            Some(ghost) => painted_body_scene(body, posed, centre, |part, _| ghost.heat(part)),
-            None => tinted_body_scene(body, posed, centre, &tinted),
+        let (body, centre) = (&self.motion.body, self.view_centre);
+        let heat = self.ghost.as_ref().filter(|ghost| ghost.heat_shown);
+        let skin = self.skin.as_ref().filter(|_| self.args.look == Look::Skin);
+        let mut scene = match (skin, heat) {
+            (Some(surface), _) => {
+                let ground = self.motion.ground;
+                skin_scene(
+                    body,
+                    surface,
+                    &mut self.posed,
+                    ground,
+                    centre,
+                    |part| match heat {
+                        Some(ghost) => ghost.heat(part),
+                        None => skin_color(part, &tinted),
+                    },
+                )
+            }
+            (None, Some(ghost)) => {
+                painted_body_scene(body, &self.posed, centre, |part, _| ghost.heat(part))
+            }
+            (None, None) => tinted_body_scene(body, &self.posed, centre, &tinted),
         };
         if let Some(ghost) = self.ghost.as_ref().filter(|ghost| ghost.shown) {
             ghost.pose(
@@ -660,6 +709,7 @@ impl App {
             Command::GhostLoad(path) => {
                 self.ghost = Some(load_ghost(&self.motion, &path, &self.ghost_body)?);
             }
+            Command::Look(look) => self.args.look = look,
             Command::Ghost(switch) => {
                 let ghost = self.ghost.as_mut().context(NO_GHOST)?;
                 ghost.shown = switch.applied_to(ghost.shown);

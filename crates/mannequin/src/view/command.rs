@@ -132,6 +132,8 @@ pub enum Command {
     GhostLoad(PathBuf),
     /// `ghost on|off|toggle`: show or hide the ghost.
     Ghost(Switch),
+    /// `look skin|mannequin`: the body's surface.
+    Look(crate::look::Look),
     /// `ghost beside on|off|toggle`: the ghost beside the trainee, or over it.
     GhostBeside(Switch),
     /// `deviation on|off|toggle`: the trainee's parts coloured by their deviation.
@@ -172,7 +174,7 @@ zoom in|out, stereo on|off|toggle, stereo mode frame-sequential|anaglyph|sbs|mon
 stereo balance +|-, swap-eyes, size <measure> <value>, size restore, name TEXT, body load|save FILE, \
 person load NAME, person save, person replace, person rename OLD -> NEW, person delete NAME, \
 limit JOINT x|y|z MIN MAX, limit JOINT clamped on|off, limit restore, limit show JOINT x|y|z|off, data load FILE, \
-clip load FILE, motion load FILE, ghost load FILE, ghost on|off|toggle, ghost beside on|off|toggle, deviation on|off|toggle, event NAME, play, pause, step N, seek SECONDS, speed X, wait N, screenshot FILE.png, resize W H, fullscreen on|off|toggle, quit";
+clip load FILE, motion load FILE, ghost load FILE, ghost on|off|toggle, ghost beside on|off|toggle, look skin|mannequin, deviation on|off|toggle, event NAME, play, pause, step N, seek SECONDS, speed X, wait N, screenshot FILE.png, resize W H, fullscreen on|off|toggle, quit";
 
 impl Command {
     /// Parses one command; words are separated by whitespace, file names are the rest of the line.
@@ -300,6 +302,9 @@ impl Command {
             ["data", "load", ..] => rest_path(2, "load FILE").map(Command::DataLoad),
             ["clip", "load", ..] => rest_path(2, "load FILE").map(Command::ClipLoad),
             ["motion", "load", ..] => rest_path(2, "load FILE").map(Command::MotionLoad),
+            ["look", "skin"] => Ok(Command::Look(crate::look::Look::Skin)),
+            ["look", "mannequin"] => Ok(Command::Look(crate::look::Look::Mannequin)),
+            ["look", ..] => Err(bad("skin or mannequin")),
             ["ghost", "load", ..] => rest_path(2, "load FILE or on|off|toggle").map(Command::GhostLoad),
             ["ghost", "beside", switch] => parse_switch(switch)
                 .map(Command::GhostBeside)
@@ -465,6 +470,11 @@ mod tests {
             ("speed 0.25", Command::Control(C::Speed(0.25))),
             ("pause", Command::Control(C::Animation(Switch::Off))),
             ("swap-eyes", Command::Control(C::SwapEyes)),
+            ("look skin", Command::Look(crate::look::Look::Skin)),
+            (
+                "look mannequin",
+                Command::Look(crate::look::Look::Mannequin),
+            ),
             (
                 "person load José  Núñez",
                 Command::PersonLoad("José Núñez".into()),

@@ -93,6 +93,11 @@ pub struct WindowGpu {
 }
 
 impl WindowGpu {
+    /// The Vulkan context, for uploads (the skin's mesh).
+    pub fn context(&self) -> &Context {
+        &self.ctx
+    }
+
     pub fn new(window: &Window, present_mode: PresentMode) -> anyhow::Result<WindowGpu> {
         let display = window
             .display_handle()

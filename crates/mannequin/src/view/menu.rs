@@ -7,6 +7,7 @@ use winit::keyboard::{Key, ModifiersState, NamedKey};
 
 use super::command::{Command, Control, Step, StereoMode, Switch};
 use super::controls::{Controls, MAX_SPEED, MIN_SPEED};
+use crate::look::Look;
 use crate::people::{same_name, Library, Replace};
 
 /// What the menus show about the person.
@@ -34,6 +35,8 @@ pub struct Menus {
     prompt: Option<FilePrompt>,
     /// The last error to show (a bad file, a bad size), until dismissed.
     pub message: Option<String>,
+    /// The body's look, for the Human menu's check mark (the app keeps it current).
+    pub look: Look,
 }
 
 struct SizeDialog {
@@ -108,6 +111,7 @@ impl Menus {
     pub fn new(library: Library) -> Menus {
         Menus {
             library,
+            look: Look::default(),
             people: Vec::new(),
             size_dialog: None,
             people_window: None,
@@ -185,6 +189,16 @@ impl Menus {
                     if item(ui, "Restore Default Size", "Home") {
                         commands.push(Command::SizeRestore);
                     }
+                    let skin = self.look == Look::Skin;
+                    let other = if skin { Look::Mannequin } else { Look::Skin };
+                    toggle(
+                        ui,
+                        "Smooth skin",
+                        "",
+                        skin,
+                        Command::Look(other),
+                        &mut commands,
+                    );
                     if item(ui, "Joint limits...", "") {
                         self.limits_window = Some(LimitsWindow {
                             limits: person.profile.limits.clone(),

@@ -23,6 +23,10 @@ pub use command::StereoMode;
 pub struct ViewArgs {
     #[command(flatten)]
     pub motion: MotionArgs,
+    /// How the body looks: a smooth skin, or the seed's boxes and spheres (also the
+    /// Human menu and the `look` command).
+    #[arg(long, value_enum, default_value = "skin")]
+    pub look: crate::look::Look,
     /// Stereo mode at start: frame-sequential, anaglyph, sbs or mono. Default: frame-sequential
     /// when an emitter is configured, anaglyph otherwise.
     #[arg(long, value_parser = parse_stereo_mode)]
