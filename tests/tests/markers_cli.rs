@@ -189,3 +189,83 @@ fn ik_refuses_bad_input_by_name() {
     assert!(cut.contains("bad.trc"), "{cut}");
     assert!(!out.exists(), "nothing written");
 }
+
+/// `mannequin body from-markers`: a standing trial of a known person gives back their segments.
+#[test]
+fn from_markers_gives_back_a_known_persons_segments() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let still = dir.path().join("still.toml");
+    std::fs::write(
+        &still,
+        "name = \"still\"\nrepeat = \"once\"\nframe_rate = 30\n\n[[key]]\ntime = 0.0\n\n[[key]]\ntime = 1.0\n",
+    )
+    .expect("write");
+    for stature in ["1.55", "1.95"] {
+        let known = mannequin(&["body", "from-stature", stature, "--name", "known"]);
+        assert!(known.status.success(), "{}", stderr_of(&known));
+        let profile = dir.path().join(format!("{stature}.toml"));
+        std::fs::write(&profile, &known.stdout).expect("write");
+        let trc = dir.path().join(format!("{stature}.trc"));
+        let made = mannequin(&[
+            "markers",
+            "--motion",
+            path(&still),
+            "--body",
+            path(&profile),
+            "--set",
+            "gait2354",
+            "--out",
+            path(&trc),
+        ]);
+        assert!(made.status.success(), "{}", stderr_of(&made));
+        let set_out = dir.path().join(format!("{stature}-set.toml"));
+        let fitted = mannequin(&[
+            "body",
+            "from-markers",
+            path(&trc),
+            "--set",
+            "gait2354",
+            "--name",
+            "fitted",
+            "--set-out",
+            path(&set_out),
+        ]);
+        assert!(fitted.status.success(), "{}", stderr_of(&fitted));
+        let fitted_path = dir.path().join(format!("{stature}-fitted.toml"));
+        std::fs::write(&fitted_path, &fitted.stdout).expect("write");
+        let a = body::Profile::load(&profile).expect("known");
+        let b = body::Profile::load(&fitted_path).expect("fitted");
+        for measure in [
+            body::Measure::UpLegHeight,
+            body::Measure::LoLegHeight,
+            body::Measure::UpArmHeight,
+            body::Measure::LoArmHeight,
+            body::Measure::TorsoHeight,
+            body::Measure::TorsoWidth,
+            body::Measure::HeadHeight,
+        ] {
+            let (x, y) = (a.size.get(measure), b.size.get(measure));
+            assert!((x - y).abs() < 0.01, "{stature} m: {measure:?} {x} vs {y}");
+        }
+        // The fitted set carries the trial: solving it again fits to a millimetre.
+        let out = dir.path().join(format!("{stature}.bvh"));
+        let report = dir.path().join(format!("{stature}.json"));
+        let solved = mannequin(&[
+            "ik",
+            path(&trc),
+            "--set",
+            path(&set_out),
+            "--body",
+            path(&fitted_path),
+            "--out",
+            path(&out),
+            "--report",
+            path(&report),
+        ]);
+        assert!(solved.status.success(), "{}", stderr_of(&solved));
+        let json: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&report).expect("report")).expect("JSON");
+        let rms = json["summary"]["rms_m"].as_f64().expect("rms_m");
+        assert!(rms < 1e-3, "{stature}: {rms}");
+    }
+}

@@ -115,6 +115,10 @@ fn hostile_c3d_headers_are_refused() {
         .unwrap_err()
         .to_string();
     assert!(error.contains("promises frames 1 to 65535"), "{error}");
+    // A group record whose id is −128 (its parameters' id would be 128): found by cargo fuzz.
+    let mut group = bytes.clone();
+    group[512 + 4..512 + 12].copy_from_slice(&[5, 0x80, b'P', b'O', b'I', b'N', b'T', 0]);
+    assert!(markers::c3d::parse(&group, Path::new("case.c3d"), None).is_err());
     bytes[512 + 3] = 99;
     let error = markers::c3d::parse(&bytes, Path::new("case.c3d"), None)
         .map(|_| ())

@@ -4,10 +4,12 @@
 //! joint ranges as hard bounds inside the solver, warm-started from the previous frame.
 //! Missing markers drop out; frames with too few are filled in and marked; nothing is NaN.
 
+pub mod fit;
 pub mod model;
 pub mod solver;
 pub mod trial;
 
+pub use fit::{fit_markers, stature_from};
 pub use model::{Model, State, VARS};
 pub use solver::{Outcome, Settings, Solver};
 pub use trial::{solve_trial, FrameReport, IkError, Report, Solution, Status, Summary};

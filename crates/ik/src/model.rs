@@ -205,6 +205,17 @@ impl Model {
         frames
     }
 
+    /// Every part's world frame (f32, as the body's own kinematics give them).
+    pub fn part_frames(&self, state: &State) -> Vec<glam::Affine3A> {
+        let frames = self.forward(state);
+        (0..PART_COUNT)
+            .map(|i| glam::Affine3A {
+                matrix3: frames.rotation[i].as_mat3().into(),
+                translation: frames.origin[i].as_vec3().into(),
+            })
+            .collect()
+    }
+
     /// A marker's world position.
     pub fn marker_position(&self, frames: &Frames, marker: usize) -> DVec3 {
         let m = &self.markers[marker];

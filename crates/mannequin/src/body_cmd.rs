@@ -1,5 +1,6 @@
 //! `mannequin body`: profiles on stdout, checking a profile file, and the people library.
 
+use anyhow::Context as _;
 use body::{Body, Profile};
 use std::path::PathBuf;
 
@@ -15,6 +16,29 @@ pub enum BodyCommand {
         metres: f32,
         #[arg(long, default_value = "Human Model")]
         name: String,
+    },
+    /// Fit a person from a standing trial (TRC or C3D): print a profile of their stature (the
+    /// highest head marker unless --stature says) and, with --set-out, write the marker set with
+    /// every marker where this person has it.
+    FromMarkers {
+        trial: PathBuf,
+        /// The marker set: built in (seed21, gait2354) or a TOML file.
+        #[arg(long, value_name = "SET")]
+        set: String,
+        /// The person's stature in metres (instead of the highest head marker).
+        #[arg(long, value_name = "M")]
+        stature: Option<f32>,
+        #[arg(long, default_value = "Human Model")]
+        name: String,
+        /// Where to write the fitted marker set (TOML), for `mannequin ik --set`.
+        #[arg(long, value_name = "FILE.toml")]
+        set_out: Option<PathBuf>,
+        /// The lab's vertical axis (default: y for TRC, z for C3D).
+        #[arg(long, value_enum)]
+        up: Option<crate::ik_cmd::UpArg>,
+        /// Replace --set-out if it exists.
+        #[arg(long)]
+        overwrite: bool,
     },
     /// Check a profile file: valid TOML, every measure finite, positive and plausible.
     Check { file: PathBuf },
@@ -52,6 +76,40 @@ pub fn run(command: BodyCommand) -> anyhow::Result<()> {
         BodyCommand::Default => print!("{}", Profile::default().to_toml()),
         BodyCommand::FromStature { metres, name } => {
             print!("{}", Profile::from_stature(metres, &name)?.to_toml())
+        }
+        BodyCommand::FromMarkers {
+            trial,
+            set,
+            stature,
+            name,
+            set_out,
+            up,
+            overwrite,
+        } => {
+            let existing = Existing::replaced_if(overwrite);
+            if let Some(out) = &set_out {
+                crate::output::check_target(out, existing).context("--set-out")?;
+            }
+            let set = markers::MarkerSet::named_or_file(&set).context("--set")?;
+            let standing = markers::read_file(&trial, up.map(markers::UpAxis::from))?;
+            let metres = match stature {
+                Some(m) => m,
+                None => ik::stature_from(&set, &standing).with_context(|| {
+                    format!(
+                        "{}: no marker of set {} on the head: give --stature",
+                        trial.display(),
+                        set.name
+                    )
+                })?,
+            };
+            let profile = Profile::from_stature(metres, &name)?;
+            let body = Body::new(profile.size.clone());
+            let fitted = ik::fit_markers(&body, &profile.limits, &set, &standing)
+                .with_context(|| trial.display().to_string())?;
+            if let Some(out) = &set_out {
+                write_file(out, fitted.to_toml().as_bytes(), existing)?;
+            }
+            print!("{}", profile.to_toml());
         }
         BodyCommand::Check { file } => {
             let profile = Profile::load(&file)?;

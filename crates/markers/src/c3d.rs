@@ -103,7 +103,8 @@ fn parameters<'a>(
 ) -> Result<Vec<(String, String, Parameter<'a>)>, MarkerError> {
     let blocks = usize::from(file.slice(start + 2, 1, "the parameter header")?[0]);
     let end = (start + blocks * BLOCK).min(file.bytes.len());
-    let mut groups: Vec<(i8, String)> = Vec::new();
+    // Group ids widened: a group record's id is the negated id, and −(−128) overflows an i8.
+    let mut groups: Vec<(i16, String)> = Vec::new();
     let mut found = Vec::new();
     let mut at = start + 4;
     // Every record moves `at` forward by at least its own header, so the walk ends.
@@ -121,7 +122,7 @@ fn parameters<'a>(
         let next = file.word(offset_at, "a parameter record's link")? as u16 as usize;
         let body = offset_at + 2;
         if id < 0 {
-            groups.push((-id, name));
+            groups.push((-i16::from(id), name));
         } else {
             let header = file.slice(body, 2, "a parameter's type")?;
             let kind = header[0] as i8;
@@ -158,7 +159,7 @@ fn parameters<'a>(
         .map(|(id, name, p)| {
             let group = groups
                 .iter()
-                .find(|(g, _)| *g == id)
+                .find(|(g, _)| *g == i16::from(id))
                 .map_or_else(String::new, |(_, n)| n.clone());
             (group, name, p)
         })

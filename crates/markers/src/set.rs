@@ -165,6 +165,42 @@ impl MarkerSet {
         }
     }
 
+    /// The set with markers moved to new places in their parts' frames on `body` (`None`
+    /// keeps a marker where it is): a set fitted to one person's markers.
+    pub fn moved_to(&self, body: &Body, locals: &[Option<Vec3>]) -> MarkerSet {
+        let boxes = bounding_boxes(body);
+        let mut moved = self.clone();
+        for (marker, local) in moved.markers.iter_mut().zip(locals) {
+            if let Some(local) = local {
+                let (low, high) = boxes[marker.part.index()];
+                let at = (*local - (low + high) / 2.0) / ((high - low) / 2.0);
+                // To the thousandth of a box, as a person would write it.
+                marker.at = (at * 1000.0).round() / 1000.0;
+            }
+        }
+        moved
+    }
+
+    /// The set as TOML, in the layout [`MarkerSet::parse`] reads.
+    pub fn to_toml(&self) -> String {
+        let mut out = format!("name = {:?}\n", self.name);
+        for m in &self.markers {
+            out.push_str(&format!(
+                "\n[[marker]]\nname = {:?}\npart = {:?}\nat = [{}, {}, {}]\nweight = {}\n",
+                m.name,
+                m.part.name(),
+                m.at.x,
+                m.at.y,
+                m.at.z,
+                m.weight
+            ));
+            if !m.aliases.is_empty() {
+                out.push_str(&format!("aliases = {:?}\n", m.aliases));
+            }
+        }
+        out
+    }
+
     /// Which of the set's markers each of a file's markers is (by name, then alias, then either
     /// ignoring case); `None` for markers the set does not have.
     pub fn match_names(&self, names: &[String]) -> Vec<Option<usize>> {
@@ -283,6 +319,24 @@ mod tests {
             bent[ankle].z < straight[ankle].z - 0.2,
             "the ankle swings back"
         );
+        Ok(())
+    }
+
+    #[test]
+    fn a_moved_set_writes_and_reads_back() -> Result<(), Box<dyn std::error::Error>> {
+        let set = MarkerSet::named_or_file("gait2354")?;
+        let body = Body::new(Profile::from_stature(1.7, "m")?.size);
+        let mut locals = vec![None; set.markers.len()];
+        locals[0] = Some(Vec3::new(-0.05, 0.02, 0.08));
+        let moved = MarkerSet::parse(&set.moved_to(&body, &locals).to_toml(), Path::new("m"))?;
+        assert_eq!(moved.markers.len(), set.markers.len());
+        assert!(
+            moved.place(&body).markers[0]
+                .local
+                .distance(Vec3::new(-0.05, 0.02, 0.08))
+                < 1e-3
+        );
+        assert_eq!(moved.markers[1], set.markers[1]);
         Ok(())
     }
 
