@@ -1,0 +1,155 @@
+//! The walking body's 1280×720 stereo pair (render + readback) in both looks, measured in one
+//! run: the mannequin's instanced boxes and spheres against the smooth skin deformed in the
+//! vertex shader. Figures: docs/BENCHMARKS.md, "Skin".
+//!
+//! As in stereo_pair.rs, lavapipe's "GPU" is the CPU, so the run also reports CPU time per frame
+//! (all threads of this process), which other processes on a shared machine disturb less.
+//!
+//! Run: `cargo bench -p render --bench skin_pair` (on lavapipe: VK_DRIVER_FILES=…lvp_icd…).
+
+use body::{Body, Part, Profile, Shape as BodyShape};
+use criterion::Criterion;
+use render::{
+    Context, ContextOptions, OffscreenOptions, OffscreenRenderer, Output, Primitive, Scene, Shape,
+    SkinnedDraw, SkinnedMesh, SkinnedMeshData, StereoCamera,
+};
+
+const WIDTH: u32 = 1280;
+const HEIGHT: u32 = 720;
+/// One walk cycle at the seed's 20 frames per key interval.
+const FRAMES: u64 = 160;
+const COLOR: [f32; 4] = [0.62, 0.33, 0.22, 1.0];
+
+fn mannequin_scenes(body: &Body) -> Vec<Scene> {
+    let clip = animation::Clip::seed_walk();
+    (0..FRAMES)
+        .map(|frame| {
+            let posed = body.pose(&clip.sample_frame(frame, 20));
+            Scene {
+                primitives: body
+                    .place_primitives(&posed)
+                    .map(|p| Primitive {
+                        shape: match p.shape {
+                            BodyShape::Box => Shape::Box,
+                            BodyShape::Sphere => Shape::Sphere,
+                        },
+                        transform: p.transform.into(),
+                        color: COLOR,
+                    })
+                    .collect(),
+                ..Scene::default()
+            }
+        })
+        .collect()
+}
+
+fn skin_scenes(ctx: &Context, body: &Body) -> Vec<Scene> {
+    let mesh = skin::skin_mesh(body);
+    let gpu = SkinnedMesh::new(
+        ctx,
+        &SkinnedMeshData {
+            positions: &mesh.positions,
+            normals: &mesh.normals,
+            joints: &mesh.joints,
+            weights: &mesh.weights,
+            indices: &mesh.indices,
+        },
+    )
+    .expect("the skin uploads");
+    let bind = skin::bind_pose(body);
+    let clip = animation::Clip::seed_walk();
+    (0..FRAMES)
+        .map(|frame| {
+            let mut posed = body.pose(&clip.sample_frame(frame, 20));
+            let motions = skin::ground(&mesh, &bind, &mut posed);
+            let (positions, _) = skin::deform(&mesh, &motions);
+            let bounds = positions
+                .iter()
+                .fold([glam::Vec3::MAX, glam::Vec3::MIN], |[lo, hi], p| {
+                    [lo.min(*p), hi.max(*p)]
+                });
+            Scene {
+                skinned: vec![SkinnedDraw {
+                    mesh: gpu.clone(),
+                    motions: motions.iter().map(|m| m.to_array()).collect(),
+                    colors: vec![COLOR; Part::ALL.len()],
+                    bounds,
+                }],
+                ..Scene::default()
+            }
+        })
+        .collect()
+}
+
+/// User + system CPU time of this process (all threads), seconds.
+fn cpu_seconds() -> f64 {
+    let stat = std::fs::read_to_string("/proc/self/stat").unwrap_or_default();
+    let fields: Vec<&str> = stat
+        .rsplit_once(')')
+        .map_or("", |(_, rest)| rest)
+        .split_whitespace()
+        .collect();
+    let ticks = |i: usize| {
+        fields
+            .get(i)
+            .and_then(|f| f.parse::<f64>().ok())
+            .unwrap_or(0.0)
+    };
+    (ticks(11) + ticks(12)) / 100.0
+}
+
+fn main() {
+    let ctx = Context::new(&ContextOptions::default()).expect("a Vulkan device");
+    let body = Body::new(Profile::default().size);
+    let camera = StereoCamera {
+        camera_distance: StereoCamera::default().camera_distance * body.standing_height() / 2.6,
+        ..StereoCamera::default()
+    };
+    let looks = [
+        ("mannequin", mannequin_scenes(&body)),
+        ("skin", skin_scenes(&ctx, &body)),
+    ];
+    let mut renderer = OffscreenRenderer::new(
+        &ctx,
+        &OffscreenOptions {
+            width: WIDTH,
+            height: HEIGHT,
+            output: Output::Pair,
+            multiview: true,
+        },
+    )
+    .expect("renderer");
+    let mut criterion = Criterion::default().sample_size(30).configure_from_args();
+    {
+        let mut group = criterion.benchmark_group(format!("walking pair {WIDTH}x{HEIGHT}"));
+        for (look, scenes) in &looks {
+            let mut frame = 0;
+            group.bench_function(*look, |b| {
+                b.iter(|| {
+                    frame = (frame + 1) % scenes.len();
+                    renderer
+                        .render(&scenes[frame], &camera)
+                        .expect("render")
+                        .len()
+                })
+            });
+        }
+        group.finish();
+    }
+    criterion.final_summary();
+    const FRAMES_TIMED: usize = 200;
+    println!("CPU time per frame (all threads), {FRAMES_TIMED} frames each:");
+    let mut per_look = Vec::new();
+    for (look, scenes) in &looks {
+        let start = cpu_seconds();
+        for frame in 0..FRAMES_TIMED {
+            renderer
+                .render(&scenes[frame % scenes.len()], &camera)
+                .expect("render");
+        }
+        let per_frame = (cpu_seconds() - start) / FRAMES_TIMED as f64 * 1000.0;
+        println!("  {look:<10} {per_frame:7.2} ms");
+        per_look.push(per_frame);
+    }
+    println!("  skin / mannequin: {:.2}×", per_look[1] / per_look[0]);
+}
