@@ -8,7 +8,9 @@ source tools/env.sh
 
 cargo fmt --all -- --check
 cargo clippy --workspace --all-targets --locked -- -D warnings
-cargo build --workspace --locked --bins
+# The binary the end-to-end tests run, built as they build it (`-p mannequin`: a workspace-wide
+# build resolves other features and would compile much of it twice).
+cargo build --locked -p mannequin --bin mannequin
 # The end-to-end tests run the built binary; windows need a display, Xvfb gives one.
 xvfb-run --auto-servernum --server-args="-screen 0 1920x1080x24" \
     cargo test --workspace --locked --no-fail-fast -- --test-threads=2
