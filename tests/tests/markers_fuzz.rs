@@ -1,5 +1,5 @@
-//! A short deterministic fuzz pass over the marker readers (the long one is `cargo fuzz run
-//! read_markers` in crates/mocap/fuzz): seeded byte and field mutations of real TRC and C3D
+//! A short deterministic fuzz pass over the marker readers (the long ones are
+//! `tools/fuzz-readers.sh read_trc` and `read_c3d`, libFuzzer in crates/mocap/fuzz): seeded byte and field mutations of real TRC and C3D
 //! files, and hostile inputs built by hand. Each case gives trajectories or an error naming the
 //! file, never a panic; a TRC that reads writes back to one that reads.
 
