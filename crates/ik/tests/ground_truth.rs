@@ -209,6 +209,93 @@ fn walk_with_seed21_recovers_the_joints_it_sees() {
     );
 }
 
+/// A CMU golf swing (64_04, 120 Hz) retargeted onto the person: the first 2 s, gait2354.
+#[test]
+fn golf_swing_with_gait2354() {
+    use Joint::*;
+    let Some(path) = e2e::fixture("mocap/cmu-64_04-golf-swing.bvh") else {
+        return;
+    };
+    let (profile, body) = person();
+    let bvh = mocap::read_file(&path).expect("read");
+    let map = mocap::JointMap::detect(bvh.skeleton()).expect("map");
+    let clip = mocap::retarget(&bvh, map, &body, "golf")
+        .expect("retarget")
+        .clip;
+    let rate = clip.frame_rate.unwrap_or(120);
+    let truth: Vec<Pose> = (0..clip.frame_count(rate, 1).min(240))
+        .map(|f| inside_every_range(clip.sample_frame(f, rate), &profile.limits))
+        .collect();
+    let set = MarkerSet::named_or_file("gait2354").expect("set");
+    let noisy = record(&body, &set, &truth, 0.005, 0.10, 5);
+    let solution =
+        solve_trial(&body, &profile.limits, &set, &noisy.markers, |_| {}).expect("solve");
+    let solved: Vec<Pose> = solution.states.iter().map(|s| s.to_pose()).collect();
+    let summary = &solution.report.summary;
+    eprintln!(
+        "golf gait2354: marker RMS {:.2} mm for noise {:.2} mm",
+        summary.rms_m * 1e3,
+        noisy.noise_rms * 1e3
+    );
+    let errors = joint_rms(&truth, &solved);
+    for (joint, rms) in &errors {
+        eprintln!("  {:<11} {rms:.2}°", joint.name());
+    }
+    assert_eq!(summary.frames_failed, 0);
+    assert!(summary.rms_m <= 1.2 * noisy.noise_rms);
+    for (joint, rms) in errors {
+        let ceiling = if [LHip, RHip, LKnee, RKnee].contains(&joint) {
+            2.0
+        } else if [LShoulder, LElbow, RElbow].contains(&joint) {
+            // The lead arm's twist and the forearms' turn rest on markers 4 cm from the
+            // bone: the prior toward standing pulls those large angles in (docs/ik.md).
+            25.0
+        } else {
+            5.0
+        };
+        // gait2354 has no marker on the hands.
+        if ![LWrist, RWrist].contains(&joint) {
+            assert!(
+                rms <= ceiling,
+                "golf: {} off by {rms:.2}° RMS",
+                joint.name()
+            );
+        }
+    }
+    for pose in &solved {
+        assert_eq!(profile.limits.violated_by(pose).count(), 0);
+    }
+}
+
+/// OpenSim's walk after fitting from its static trial: the figures docs/ik.md reports.
+#[test]
+fn opensim_walk_after_fitting_from_the_static_trial() {
+    let (Some(walk), Some(standing)) = (
+        e2e::fixture("markers/subject01_walk1.trc"),
+        e2e::fixture("markers/subject01_static.trc"),
+    ) else {
+        return;
+    };
+    let set = MarkerSet::named_or_file("gait2354").expect("set");
+    let standing = markers::read_file(&standing, None).expect("static");
+    let stature = ik::stature_from(&set, &standing).expect("head markers");
+    let profile = Profile::from_stature(stature, "subject01").expect("profile");
+    let body = Body::new(profile.size.clone());
+    let fitted = ik::fit_markers(&body, &profile.limits, &set, &standing).expect("fit");
+    let walk = markers::read_file(&walk, None).expect("walk");
+    let solution = solve_trial(&body, &profile.limits, &fitted, &walk, |_| {}).expect("solve");
+    let summary = &solution.report.summary;
+    eprintln!(
+        "subject01 walk: RMS {:.1} mm, max {:.1} mm",
+        summary.rms_m * 1e3,
+        summary.max_m * 1e3
+    );
+    assert_eq!(summary.frames_failed, 0);
+    // What we reach (OpenSim: about 21 mm and 80 mm); see docs/ik.md for why not better.
+    assert!(summary.rms_m < 0.030, "{}", summary.rms_m);
+    assert!(summary.max_m < 0.090, "{}", summary.max_m);
+}
+
 #[test]
 fn a_knee_pushed_past_its_range_sits_on_the_bound() {
     let (profile, body) = person();
