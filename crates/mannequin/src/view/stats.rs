@@ -37,12 +37,14 @@ impl FramePhases {
 pub struct CpuTimes {
     samples: Vec<Duration>,
     sums: FramePhases,
+    longest_scene: Duration,
 }
 
 impl CpuTimes {
     pub fn record(&mut self, phases: FramePhases) {
         self.samples.push(phases.total());
         self.sums.scene += phases.scene;
+        self.longest_scene = self.longest_scene.max(phases.scene);
         self.sums.menus += phases.menus;
         self.sums.recording += phases.recording;
     }
@@ -74,9 +76,11 @@ impl CpuTimes {
             mean_us: mean,
             median_us: percentile(0.5),
             p99_us: percentile(0.99),
+            max_us: percentile(1.0),
             mean_scene_us: mean_of(self.sums.scene),
             mean_menus_us: mean_of(self.sums.menus),
             mean_recording_us: mean_of(self.sums.recording),
+            max_scene_us: self.longest_scene.as_secs_f64() * 1e6,
         }
     }
 }
@@ -87,10 +91,14 @@ pub struct CpuSummary {
     pub mean_us: f64,
     pub median_us: f64,
     pub p99_us: f64,
+    /// The longest frame.
+    pub max_us: f64,
     /// The mean's parts: see [`FramePhases`].
     pub mean_scene_us: f64,
     pub mean_menus_us: f64,
     pub mean_recording_us: f64,
+    /// The longest scene phase: a skin made inside the frame would show here.
+    pub max_scene_us: f64,
 }
 
 /// Everything the stats file holds.
