@@ -92,19 +92,40 @@ fn body_floor(body: &Body, centre: Vec3) -> Floor {
     }
 }
 
-/// The skin look's surface of one body: its mesh on the CPU (to ground and bound it, by the
-/// same formula the shader uses) and uploaded for the renderer.
-pub struct SkinSurface {
+/// The skin of one body before it is uploaded: its mesh in the bind pose (made on any thread;
+/// the viewer makes it on one of its own).
+pub struct BodySkin {
     /// The measures the skin was made for.
     size: body::BodySize,
     mesh: skin::SkinnedMesh,
     bind: PosedBody,
+}
+
+impl BodySkin {
+    pub fn new(body: &Body) -> BodySkin {
+        BodySkin {
+            size: body.size().clone(),
+            mesh: skin::skin_mesh(body),
+            bind: skin::bind_pose(body),
+        }
+    }
+}
+
+/// The skin look's surface of one body: its mesh on the CPU (to ground and bound it, by the
+/// same formula the shader uses) and uploaded for the renderer.
+pub struct SkinSurface {
+    skin: BodySkin,
     gpu: Arc<render::SkinnedMesh>,
 }
 
 impl SkinSurface {
     pub fn new(ctx: &render::Context, body: &Body) -> anyhow::Result<SkinSurface> {
-        let mesh = skin::skin_mesh(body);
+        SkinSurface::upload(ctx, BodySkin::new(body))
+    }
+
+    /// Uploads a made skin: a copy into a host-visible buffer, small beside making it.
+    pub fn upload(ctx: &render::Context, skin: BodySkin) -> anyhow::Result<SkinSurface> {
+        let mesh = &skin.mesh;
         let gpu = render::SkinnedMesh::new(
             ctx,
             &render::SkinnedMeshData {
@@ -115,17 +136,12 @@ impl SkinSurface {
                 indices: &mesh.indices,
             },
         )?;
-        Ok(SkinSurface {
-            size: body.size().clone(),
-            bind: skin::bind_pose(body),
-            mesh,
-            gpu,
-        })
+        Ok(SkinSurface { skin, gpu })
     }
 
     /// Whether the skin was made for a body of these measures.
     pub fn fits(&self, body: &Body) -> bool {
-        self.size == *body.size()
+        self.skin.size == *body.size()
     }
 
     /// The skin deformed by `posed`, each part's skin in the colour `paint` gives it. With
@@ -138,10 +154,10 @@ impl SkinSurface {
         paint: impl Fn(Part) -> [f32; 4],
     ) -> SkinnedDraw {
         let motions = match ground {
-            Ground::Contact => skin::ground(&self.mesh, &self.bind, posed),
-            Ground::Capture => skin::joint_motions(&self.bind, posed),
+            Ground::Contact => skin::ground(&self.skin.mesh, &self.skin.bind, posed),
+            Ground::Capture => skin::joint_motions(&self.skin.bind, posed),
         };
-        let (positions, _) = skin::deform(&self.mesh, &motions);
+        let (positions, _) = skin::deform(&self.skin.mesh, &motions);
         let bounds = positions
             .iter()
             .fold([Vec3::MAX, Vec3::MIN], |[lo, hi], p| {

@@ -27,6 +27,7 @@ use super::controls::Controls;
 use super::ghost::Ghost;
 use super::gpu::{FrameRequest, UiFrame, WindowGpu};
 use super::menu::{shortcut, GhostMenu, Menus, Person, Shortcut, Timeline};
+use super::newest::Newest;
 use super::publish::{Publisher, Refresh};
 use super::script::Script;
 use super::stats::{CpuTimes, FramePhases, RunFacts, ScriptError, Stats};
@@ -37,7 +38,7 @@ use crate::output::{check_target, write_file, Existing};
 use crate::people::{same_name, Library, Saved};
 use crate::scene::{
     default_camera, painted_body_scene, range_arc, skin_color, skin_scene, tinted_body_scene,
-    SkinSurface,
+    BodySkin, SkinSurface,
 };
 
 /// What the ghost's commands say without one.
@@ -97,10 +98,13 @@ struct App {
     ui_repaint_at: Option<Instant>,
     modifiers: ModifiersState,
     posed: PosedBody,
-    /// The skin look's surface (made for the current measures when first drawn), and the one
-    /// it replaced, kept until the next replacement so no frame in flight loses its mesh.
+    /// The skin look's surface (the newest made), and the one it replaced, kept until the
+    /// next replacement so no frame in flight loses its mesh.
     skin: Option<SkinSurface>,
     retired_skin: Option<SkinSurface>,
+    /// Makes the skin off the render loop; the measures last asked of it.
+    skin_maker: Newest<Body, BodySkin>,
+    skin_asked: Option<BodySize>,
     /// The floor point the view is centred on (it follows a travelling body).
     view_centre: glam::Vec3,
     scene: Scene,
@@ -165,7 +169,8 @@ impl App {
             Some(expert) => Some(load_ghost(&motion, expert, &ghost_body)?),
             None => None,
         };
-        Ok(App {
+        let skin_maker = Newest::start("skin maker", |body: Body| BodySkin::new(&body))?;
+        let mut app = App {
             args,
             motion,
             controls,
@@ -191,6 +196,8 @@ impl App {
             posed: PosedBody::default(),
             skin: None,
             retired_skin: None,
+            skin_maker,
+            skin_asked: None,
             view_centre: glam::Vec3::ZERO,
             scene: Scene::default(),
             pairs_shown: 0,
@@ -202,7 +209,10 @@ impl App {
             started: Instant::now(),
             cpu: CpuTimes::default(),
             error: None,
-        })
+        };
+        // Made while the window opens, so the first frames have it.
+        app.ask_for_skin()?;
+        Ok(app)
     }
 
     /// After the event loop: last screenshot, stats, listeners, emitter.
@@ -443,7 +453,9 @@ impl App {
                 menus: menus_done - scene_done,
                 recording: menus_done.elapsed().saturating_sub(outcome.waited),
             });
-            if let Some(script) = &mut self.script {
+            // A script sees what it asked for: its frames count once the skin fits the body.
+            let skin_pending = self.skin_pending();
+            if let Some(script) = self.script.as_mut().filter(|_| !skin_pending) {
                 script.frame_presented();
             }
             if self.args.exit_after_frames.is_some_and(|n| presented >= n) {
@@ -453,23 +465,38 @@ impl App {
         Ok(())
     }
 
-    /// With the skin look, makes the skin for the body's measures if it has none for them yet
-    /// (at start, after a size change): generated and uploaded within the frame.
+    /// With the skin look, asks for the skin of the body's measures (at start, after a size
+    /// change) and uploads a skin the maker has finished; the frame never waits for one; until
+    /// it comes, the skin it has (or the mannequin) is drawn.
     fn refresh_skin(&mut self) -> anyhow::Result<()> {
-        if self.args.look != Look::Skin
-            || self
-                .skin
-                .as_ref()
-                .is_some_and(|s| s.fits(&self.motion.body))
-        {
-            return Ok(());
-        }
+        self.ask_for_skin()?;
         let Some(windowed) = self.windowed.as_ref() else {
             return Ok(());
         };
-        let surface = SkinSurface::new(windowed.gpu.context(), &self.motion.body)?;
-        self.retired_skin = self.skin.replace(surface);
+        if let Some(made) = self.skin_maker.take()? {
+            let surface = SkinSurface::upload(windowed.gpu.context(), made)?;
+            self.retired_skin = self.skin.replace(surface);
+        }
         Ok(())
+    }
+
+    /// With the skin look, asks the maker for the body's skin unless it was asked already.
+    fn ask_for_skin(&mut self) -> anyhow::Result<()> {
+        let size = self.motion.body.size();
+        if self.args.look == Look::Skin && self.skin_asked.as_ref() != Some(size) {
+            self.skin_maker.request(self.motion.body.clone())?;
+            self.skin_asked = Some(size.clone());
+        }
+        Ok(())
+    }
+
+    /// With the skin look, whether the skin drawn is not (yet) the body's.
+    fn skin_pending(&self) -> bool {
+        self.args.look == Look::Skin
+            && !self
+                .skin
+                .as_ref()
+                .is_some_and(|s| s.fits(&self.motion.body))
     }
 
     /// The body at the current frame, its parts outside their limits tinted, and the range

@@ -6,6 +6,7 @@ mod controls;
 mod ghost;
 mod gpu;
 mod menu;
+mod newest;
 mod publish;
 mod script;
 mod stats;
