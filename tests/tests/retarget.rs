@@ -61,7 +61,7 @@ fn degrees_between(a: Vec3, b: Vec3) -> f32 {
 /// The worst angle, over every frame and mapped segment, between our segment and the source's
 /// (turned into our world by the retarget's one fixed rotation).
 fn worst_direction_error(bvh: &Bvh, result: &Retargeted, body: &Body) -> (f32, String) {
-    let first = usize::from(result.skipped_reference_frame);
+    let first = usize::from(result.skipped_reference_frame());
     let mut worst = (0.0f32, String::new());
     for (index, posed) in poses(result, body).iter().enumerate() {
         let source = bvh.world_pose(index + first).expect("a frame of the file");
@@ -70,7 +70,7 @@ fn worst_direction_error(bvh: &Bvh, result: &Retargeted, body: &Body) -> (f32, S
             else {
                 continue;
             };
-            let theirs = result.source_to_ours
+            let theirs = result.placement.rotation
                 * (source.position(b).expect("a joint") - source.position(a).expect("a joint"));
             let ours = posed.joint_position(child) - posed.joint_position(part);
             let error = degrees_between(ours, theirs);
@@ -104,8 +104,8 @@ fn cmu_walk_and_golf_segments_follow_the_source_within_3_degrees() {
         let rest = bvh.skeleton().rest_pose();
         let left = result.map.source(Part::LUpperLeg).unwrap();
         let right = result.map.source(Part::RUpperLeg).unwrap();
-        let hips =
-            result.source_to_ours * (rest.position(left).unwrap() - rest.position(right).unwrap());
+        let hips = result.placement.rotation
+            * (rest.position(left).unwrap() - rest.position(right).unwrap());
         assert!(hips.x > 0.0, "{file}: {hips}");
     }
 }
@@ -127,13 +127,47 @@ fn the_cmu_chest_points_up_its_spine_not_sideways() {
     }
 }
 
+/// Where retargeting moved the source's world (turned, scaled, its start over our origin, its
+/// floor followed): the source's root at each frame lands exactly on our base at that key, so
+/// markers recorded with a capture can be drawn beside the body.
+#[test]
+fn the_placement_carries_the_source_root_onto_our_base_at_every_key() {
+    let Some(bvh) = load("mocap/cmu-07_01-walk.bvh") else {
+        return;
+    };
+    let body = person(1.75);
+    let result = retargeted(&bvh, &body);
+    let placement = &result.placement;
+    assert_eq!(placement.first_frame, 1, "the T-pose is left out");
+    assert_eq!(placement.shifts.len(), result.clip.keys.len());
+    let root = result.map.source(Part::Base).expect("a mapped root");
+    let mut worst = 0.0f32;
+    for (key, posed) in poses(&result, &body).iter().enumerate() {
+        let source = bvh
+            .world_pose(key + placement.first_frame)
+            .expect("a frame");
+        let at = placement.point(key, source.position(root).expect("the root"));
+        worst = worst.max(at.distance(posed.joint_position(Part::Base)));
+    }
+    assert!(worst < 1e-4, "{worst} m from our base");
+    // The walk travels and its floor is followed: the shifts are not one constant.
+    let (first, last) = (
+        placement.shifts[0],
+        placement.shifts[placement.shifts.len() - 1],
+    );
+    assert!(
+        first.length() > 0.1 && first.distance(last) > 1e-3,
+        "{first} {last}"
+    );
+}
+
 #[test]
 fn cmu_files_drop_their_reference_frame_and_keep_the_rate() {
     let Some(bvh) = load("mocap/cmu-07_01-walk.bvh") else {
         return;
     };
     let result = retargeted(&bvh, &person(1.75));
-    assert!(result.skipped_reference_frame);
+    assert!(result.skipped_reference_frame());
     assert_eq!(result.clip.keys.len(), bvh.frame_count() - 1);
     assert_eq!(result.clip.frame_rate, Some(120));
     assert_eq!(result.map.kind, "cmu");
@@ -190,7 +224,7 @@ fn our_export_reads_back_to_the_same_joint_positions() {
     let again = read(bvh.to_bytes().as_slice(), "walk.bvh").unwrap();
     let result = retargeted(&again, &body);
     assert_eq!(result.map.kind, "mannequin");
-    assert!(!result.skipped_reference_frame);
+    assert!(!result.skipped_reference_frame());
     assert_eq!(result.clip.keys.len(), 160);
     let (mut in_file, mut played) = ((0.0f32, Part::Base), (0.0f32, Part::Base));
     for (frame, posed) in poses(&result, &body).iter().enumerate() {

@@ -134,7 +134,7 @@ fn shortcuts_menus_and_the_size_dialog() {
     xdotool(&["type", "--delay", "30", "1.2"]);
     click(&window, 36, 396); // OK
     click(&window, 19, 11); // the File menu
-    click(&window, 60, 296); // Save body profile... (below Open motion and Compare with)
+    click(&window, 60, 318); // Save body profile... (below Open motion, Compare with, Open markers)
     click(&window, 160, 84); // its File field
     xdotool(&["type", "--delay", "30", "ann.toml"]);
     key(&["Return"]);

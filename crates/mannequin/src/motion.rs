@@ -6,6 +6,7 @@ use animation::{check_limits, describe_all, Clip, LimitMode, SeedWalk};
 use anyhow::{bail, Context as _};
 use body::{Body, Ground, Pose, PosedBody, Profile};
 use glam::Vec3;
+use mocap::SourcePlacement;
 use std::path::{Path, PathBuf};
 
 use crate::people::LibraryArgs;
@@ -80,6 +81,8 @@ pub struct Motion {
     /// The motion file and joint map it came from, to retarget a capture again when the body
     /// changes.
     file: Option<(PathBuf, Option<PathBuf>)>,
+    /// Where a retargeted capture's world went (`None`: the clip is in its file's own world).
+    placement: Option<SourcePlacement>,
 }
 
 impl Motion {
@@ -92,7 +95,7 @@ impl Motion {
             (None, None) => Profile::default(),
         };
         let body = Body::new(profile.size.clone());
-        let (clip, source) = load_clip(args, &body)?;
+        let (Loaded { clip, placement }, source) = load_clip(args, &body)?;
         check_length(&clip, &source, clip.frame_rate.unwrap_or(frames_per_second))?;
         report_problems(
             &clip,
@@ -114,6 +117,7 @@ impl Motion {
             ground,
             fixed_centre,
             file: args.motion.clone().map(|path| (path, args.map.clone())),
+            placement,
         })
     }
 
@@ -123,16 +127,18 @@ impl Motion {
         self.fixed_centre = fixed_view_centre(&clip, self.body.standing_height());
         self.clip = clip;
         self.file = None;
+        self.placement = None;
     }
 
     /// Any motion file, told by content; a capture is retargeted onto the current body.
     /// Keyframes must be playable at `frames_per_second`.
     pub fn load_file(&mut self, path: &Path, frames_per_second: u32) -> anyhow::Result<()> {
-        let clip = load_motion(path, None, &self.body)?;
-        let rate = clip.frame_rate.unwrap_or(frames_per_second);
-        check_length(&clip, &path.display().to_string(), rate)?;
-        self.set_clip(clip);
+        let loaded = load_placed(path, None, &self.body)?;
+        let rate = loaded.clip.frame_rate.unwrap_or(frames_per_second);
+        check_length(&loaded.clip, &path.display().to_string(), rate)?;
+        self.set_clip(loaded.clip);
         self.file = Some((path.to_path_buf(), None));
+        self.placement = loaded.placement;
         Ok(())
     }
 
@@ -146,13 +152,31 @@ impl Motion {
     pub fn set_profile(&mut self, profile: Profile) -> anyhow::Result<()> {
         let body = Body::new(profile.size.clone());
         if let Some((path, map)) = &self.file {
-            let clip = load_motion(path, map.as_deref(), &body)?;
-            self.fixed_centre = fixed_view_centre(&clip, body.standing_height());
-            self.clip = clip;
+            let loaded = load_placed(path, map.as_deref(), &body)?;
+            self.fixed_centre = fixed_view_centre(&loaded.clip, body.standing_height());
+            self.clip = loaded.clip;
+            self.placement = loaded.placement;
         }
         self.body = body;
         self.profile = profile;
         Ok(())
+    }
+
+    /// Where a point recorded with the motion file (markers of the same capture, in its
+    /// world) is `time_s` into the clip, before the body is grounded: through the retargeting
+    /// of a capture, as it is for a clip.
+    pub fn source_point(&self, time_s: f64, p: Vec3) -> Vec3 {
+        match (&self.placement, self.clip.frame_rate) {
+            (Some(placement), Some(rate)) => {
+                placement.point((time_s * f64::from(rate)).round() as usize, p)
+            }
+            _ => p,
+        }
+    }
+
+    /// The motion file's frame of the clip's first key (a capture's reference pose left out).
+    pub fn first_source_frame(&self) -> usize {
+        self.placement.as_ref().map_or(0, |p| p.first_frame)
     }
 
     /// The rate to play at: the capture's own, or `asked` for keyframes.
@@ -214,29 +238,52 @@ fn motion_kind(path: &Path, text: &str) -> anyhow::Result<MotionKind> {
     }
 }
 
-pub fn load_clip(args: &MotionArgs, body: &Body) -> anyhow::Result<(Clip, String)> {
+/// A clip, and where its capture's world went when it was retargeted.
+pub struct Loaded {
+    pub clip: Clip,
+    pub placement: Option<SourcePlacement>,
+}
+
+impl From<Clip> for Loaded {
+    fn from(clip: Clip) -> Loaded {
+        Loaded {
+            clip,
+            placement: None,
+        }
+    }
+}
+
+pub fn load_clip(args: &MotionArgs, body: &Body) -> anyhow::Result<(Loaded, String)> {
     if let Some(path) = &args.motion {
         return Ok((
-            load_motion(path, args.map.as_deref(), body)?,
+            load_placed(path, args.map.as_deref(), body)?,
             path.display().to_string(),
         ));
     }
-    Ok(match (&args.data, &args.clip) {
+    let (clip, source) = match (&args.data, &args.clip) {
         (Some(path), _) => (
             SeedWalk::load(path)?.to_clip(&file_stem(path)),
             path.display().to_string(),
         ),
         (None, Some(path)) => (Clip::load(path)?, path.display().to_string()),
         (None, None) => (Clip::seed_walk(), "the built-in seed walk".to_string()),
-    })
+    };
+    Ok((clip.into(), source))
 }
 
 /// Any motion file, by content; a capture is retargeted onto `body`.
 pub fn load_motion(path: &Path, map: Option<&Path>, body: &Body) -> anyhow::Result<Clip> {
+    Ok(load_placed(path, map, body)?.clip)
+}
+
+/// As [`load_motion`], with where a capture's world went.
+fn load_placed(path: &Path, map: Option<&Path>, body: &Body) -> anyhow::Result<Loaded> {
     let text = body::read_text(path)?;
     Ok(match motion_kind(path, &text)? {
-        MotionKind::SeedData => SeedWalk::parse(&text, path)?.to_clip(&file_stem(path)),
-        MotionKind::Clip => Clip::parse_toml(&text, path)?,
+        MotionKind::SeedData => SeedWalk::parse(&text, path)?
+            .to_clip(&file_stem(path))
+            .into(),
+        MotionKind::Clip => Clip::parse_toml(&text, path)?.into(),
         MotionKind::Bvh => {
             let bvh = mocap::read(text.as_bytes(), &path.display().to_string())?;
             let joint_map = match map {
@@ -246,7 +293,7 @@ pub fn load_motion(path: &Path, map: Option<&Path>, body: &Body) -> anyhow::Resu
             };
             let retargeted = mocap::retarget(&bvh, joint_map, body, &file_stem(path))
                 .with_context(|| format!("{}: retargeting", path.display()))?;
-            if retargeted.skipped_reference_frame {
+            if retargeted.skipped_reference_frame() {
                 tracing::info!(
                     "{}: frame 0 is a reference pose (a jump to frame 1 far beyond the motion's own); it is left out",
                     path.display()
@@ -259,7 +306,10 @@ pub fn load_motion(path: &Path, map: Option<&Path>, body: &Body) -> anyhow::Resu
                 retargeted.clip.frame_rate.unwrap_or(0),
                 retargeted.map.kind
             );
-            retargeted.clip
+            Loaded {
+                clip: retargeted.clip,
+                placement: Some(retargeted.placement),
+            }
         }
     })
 }

@@ -15,4 +15,4 @@ pub use bvh::{
 };
 pub use export::clip_to_bvh;
 pub use joint_map::{JointMap, MapError};
-pub use retarget::{retarget, RetargetError, Retargeted};
+pub use retarget::{retarget, RetargetError, Retargeted, SourcePlacement};

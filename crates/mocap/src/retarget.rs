@@ -20,14 +20,48 @@ use glam::{EulerRot, Mat3, Quat, Vec3};
 #[derive(Clone, Debug)]
 pub struct Retargeted {
     pub clip: Clip,
-    /// The first frame was a reference pose (CMU's T-pose) and was left out.
-    pub skipped_reference_frame: bool,
     pub map: JointMap,
-    /// The one fixed rotation from the source's world to ours (its left, up and forward to our
-    /// +x, +y and +z).
-    pub source_to_ours: Mat3,
+    /// Where the source's world went: the clip's frames, the fixed rotation, the scale and the
+    /// moves of the root.
+    pub placement: SourcePlacement,
     /// Per part (by [`Part::index`]), the source joint its segment points to.
     pub segment_tips: [Option<usize>; body::PART_COUNT],
+}
+
+impl Retargeted {
+    /// The first frame was a reference pose (CMU's T-pose) and was left out.
+    pub fn skipped_reference_frame(&self) -> bool {
+        self.placement.first_frame > 0
+    }
+}
+
+/// How the source's world maps onto the retargeted clip, so that anything recorded in it
+/// (markers of the same capture) can be drawn where the body is.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SourcePlacement {
+    /// The source frame of the clip's first key (1 when a reference pose was left out).
+    pub first_frame: usize,
+    /// The one fixed rotation from the source's world to ours (its left, up and forward to our
+    /// +x, +y and +z).
+    pub rotation: Mat3,
+    /// Source lengths to ours: the ratio of leg lengths (the root travels scaled by it).
+    pub scale: f32,
+    /// Per key, the move retargeting gave the root after turning and scaling it: its first
+    /// frame over our origin, its height onto the floor it follows.
+    pub shifts: Vec<Vec3>,
+}
+
+impl SourcePlacement {
+    /// Where a point of the source's world at its frame `first_frame + key` is beside that key
+    /// of the clip (the root goes exactly where our base is).
+    pub fn point(&self, key: usize, p: Vec3) -> Vec3 {
+        let shift = self
+            .shifts
+            .get(key.min(self.shifts.len().saturating_sub(1)))
+            .copied()
+            .unwrap_or_default();
+        self.rotation * p * self.scale + shift
+    }
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -363,13 +397,13 @@ pub fn retarget(
         return Err(RetargetError::Empty);
     }
     let setup = setup(source, map, body)?;
-    let skipped_reference_frame = first_frame_is_reference(source);
-    let first = usize::from(skipped_reference_frame);
+    let first = usize::from(first_frame_is_reference(source));
     let ours = our_rest_directions(&body.pose(&Pose::default()));
     let mut frame = WorldPose::default();
     let mut keys = Vec::with_capacity(source.frame_count() - first);
     let mut origin = None;
     let mut previous = Pose::default();
+    let mut scaled_roots = Vec::with_capacity(keys.capacity());
     for index in first..source.frame_count() {
         source.world_pose_into(index, &mut frame);
         let orientations = part_orientations(&setup, &frame, &ours);
@@ -389,6 +423,7 @@ pub fn retarget(
                 .unwrap_or_default();
         let origin = *origin.get_or_insert(root);
         pose.translation = (root - Vec3::new(origin.x, 0.0, origin.z)) * setup.scale;
+        scaled_roots.push(root * setup.scale);
         previous = pose;
         keys.push(Keyframe {
             time: ((index - first) as f64 * frame_time) as f32,
@@ -397,6 +432,13 @@ pub fn retarget(
     }
     let frames_per_second = (1.0 / frame_time).round().clamp(1.0, 100_000.0) as u32;
     follow_floor(&mut keys, body, (frames_per_second / 4) as usize);
+    // The base stands at its rest height plus the translation (Ground::Capture).
+    let standing_base = body.pose(&Pose::default()).joint_position(Part::Base);
+    let shifts = keys
+        .iter()
+        .zip(&scaled_roots)
+        .map(|(key, root)| key.pose.translation + Vec3::Y * standing_base.y - *root)
+        .collect();
     Ok(Retargeted {
         clip: Clip {
             name: name.to_string(),
@@ -405,9 +447,13 @@ pub fn retarget(
             frame_rate: Some(frames_per_second),
             ground: Ground::Capture,
         },
-        skipped_reference_frame,
         map: setup.map,
-        source_to_ours: setup.world,
+        placement: SourcePlacement {
+            first_frame: first,
+            rotation: setup.world,
+            scale: setup.scale,
+            shifts,
+        },
         segment_tips: setup.tips,
     })
 }

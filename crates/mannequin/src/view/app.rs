@@ -26,11 +26,12 @@ use super::command::{Command, StereoMode, Switch};
 use super::controls::Controls;
 use super::ghost::Ghost;
 use super::gpu::{FrameRequest, UiFrame, WindowGpu};
-use super::menu::{shortcut, GhostMenu, Menus, Person, Shortcut, Timeline};
+use super::menu::{shortcut, Beside, GhostMenu, Menus, Person, Shortcut, Timeline};
 use super::newest::Newest;
 use super::publish::{Publisher, Refresh};
 use super::script::Script;
 use super::stats::{CpuTimes, FramePhases, RunFacts, ScriptError, Stats};
+use super::trial::Trial;
 use super::ViewArgs;
 use crate::look::Look;
 use crate::motion::Motion;
@@ -44,6 +45,8 @@ use crate::scene::{
 /// What the ghost's commands say without one.
 const NO_GHOST: &str =
     "no ghost: open an expert's swing with File › Compare with… (ghost load FILE)";
+/// What the markers' commands say without a trial.
+const NO_TRIAL: &str = "no markers: open a trial with File › Open markers… (markers load FILE)";
 
 /// Below this, frame-sequential stereo flickers (60 Hz per eye is the floor).
 const MIN_STEREO_REFRESH_HZ: f64 = 100.0;
@@ -92,6 +95,10 @@ struct App {
     /// The body the ghost's motion was made on.
     ghost_body: Body,
     ghost_posed: PosedBody,
+    /// The marker set of `--set`, for the trials opened.
+    marker_set: Option<markers::MarkerSet>,
+    /// A marker trial drawn beside the motion (`--markers`, `markers load`).
+    trial: Option<Trial>,
     /// The menus as last drawn, reused until input, a command or egui asks for a new layout.
     ui: Option<UiFrame>,
     ui_dirty: bool,
@@ -169,6 +176,22 @@ impl App {
             Some(expert) => Some(load_ghost(&motion, expert, &ghost_body)?),
             None => None,
         };
+        let marker_set = match &args.set {
+            Some(set) => Some(markers::MarkerSet::named_or_file(set).context("--set")?),
+            None => None,
+        };
+        let trial = match &args.markers {
+            Some(path) => Some(
+                Trial::load(
+                    path,
+                    args.up.map(Into::into),
+                    marker_set.as_ref(),
+                    &motion.body,
+                )
+                .context("--markers")?,
+            ),
+            None => None,
+        };
         let skin_maker = Newest::start("skin maker", |body: Body| BodySkin::new(&body))?;
         let mut app = App {
             args,
@@ -187,6 +210,8 @@ impl App {
             ghost,
             ghost_body,
             ghost_posed: PosedBody::default(),
+            marker_set,
+            trial,
             screenshot_line: None,
             running_line: None,
             ui: None,
@@ -242,6 +267,7 @@ impl App {
                     reports_dropped: self.publisher.dropped,
                     elapsed: self.started.elapsed(),
                     cpu: &self.cpu,
+                    markers: self.trial.as_ref().map(Trial::stats),
                 },
             )
         });
@@ -409,11 +435,14 @@ impl App {
                     violations: self.violations,
                 },
                 timeline,
-                self.ghost.as_ref().map(|ghost| GhostMenu {
-                    shown: ghost.shown,
-                    heat_shown: ghost.heat_shown,
-                    beside: ghost.beside,
-                }),
+                Beside {
+                    ghost: self.ghost.as_ref().map(|ghost| GhostMenu {
+                        shown: ghost.shown,
+                        heat_shown: ghost.heat_shown,
+                        beside: ghost.beside,
+                    }),
+                    markers_shown: self.trial.as_ref().map(|trial| trial.shown),
+                },
                 &mut self.pending,
             );
             self.ui = Some(ui);
@@ -541,6 +570,16 @@ impl App {
             scene
                 .primitives
                 .extend(ghost.primitives(&self.motion.body, &self.ghost_posed));
+        }
+        if let Some(trial) = &mut self.trial {
+            if trial.shown {
+                let time_s = self.controls.frame as f64 / f64::from(rate);
+                scene
+                    .primitives
+                    .extend(trial.primitives(&self.motion, time_s, &pose, &self.posed));
+            } else {
+                trial.drawn = None;
+            }
         }
         if let Some((joint, axis)) = self.menus.focused_range().or(self.shown_range) {
             let range = limits.get(joint).range(axis);
@@ -736,6 +775,15 @@ impl App {
             Command::GhostLoad(path) => {
                 self.ghost = Some(load_ghost(&self.motion, &path, &self.ghost_body)?);
             }
+            Command::MarkersLoad(path) => {
+                let up = self.args.up.map(Into::into);
+                let set = self.marker_set.as_ref();
+                self.trial = Some(Trial::load(&path, up, set, &self.motion.body)?);
+            }
+            Command::Markers(switch) => {
+                let trial = self.trial.as_mut().context(NO_TRIAL)?;
+                trial.shown = switch.applied_to(trial.shown);
+            }
             Command::Look(look) => self.args.look = look,
             Command::Ghost(switch) => {
                 let ghost = self.ghost.as_mut().context(NO_GHOST)?;
@@ -805,6 +853,9 @@ impl App {
         self.motion.set_profile(profile)?;
         self.pairs_shown = self.pairs_shown.min(1);
         self.count_violations();
+        if let Some(trial) = &mut self.trial {
+            trial.place_on(&self.motion.body);
+        }
         // Both swings go on the new body, aligned again.
         if let Some(ghost) = &self.ghost {
             let reloaded = load_ghost(&self.motion, ghost.file(), &self.ghost_body)?;
@@ -917,7 +968,7 @@ fn draw_menus(
     controls: &Controls,
     person: &Person<'_>,
     timeline: Timeline,
-    ghost: Option<GhostMenu>,
+    beside: Beside,
     pending: &mut Vec<Command>,
 ) -> (UiFrame, Option<std::time::Duration>) {
     let input = windowed.egui.take_egui_input(&windowed.window);
@@ -928,7 +979,7 @@ fn draw_menus(
     };
     let context = windowed.egui.egui_ctx().clone();
     let output = context.run_ui(input, |ui| {
-        pending.extend(menus.show(ui, controls, person, timeline, ghost, eye_order))
+        pending.extend(menus.show(ui, controls, person, timeline, beside, eye_order))
     });
     windowed
         .egui

@@ -132,6 +132,10 @@ pub enum Command {
     GhostLoad(PathBuf),
     /// `ghost on|off|toggle`: show or hide the ghost.
     Ghost(Switch),
+    /// `markers load FILE`: a marker trial (TRC or C3D) beside the motion, in the `--set`.
+    MarkersLoad(PathBuf),
+    /// `markers on|off|toggle`: show or hide the trial's markers and the model's.
+    Markers(Switch),
     /// `look skin|mannequin`: the body's surface.
     Look(crate::look::Look),
     /// `ghost beside on|off|toggle`: the ghost beside the trainee, or over it.
@@ -174,7 +178,7 @@ zoom in|out, stereo on|off|toggle, stereo mode frame-sequential|anaglyph|sbs|mon
 stereo balance +|-, swap-eyes, size <measure> <value>, size restore, name TEXT, body load|save FILE, \
 person load NAME, person save, person replace, person rename OLD -> NEW, person delete NAME, \
 limit JOINT x|y|z MIN MAX, limit JOINT clamped on|off, limit restore, limit show JOINT x|y|z|off, data load FILE, \
-clip load FILE, motion load FILE, ghost load FILE, ghost on|off|toggle, ghost beside on|off|toggle, look skin|mannequin, deviation on|off|toggle, event NAME, play, pause, step N, seek SECONDS, speed X, wait N, screenshot FILE.png, resize W H, fullscreen on|off|toggle, quit";
+clip load FILE, motion load FILE, ghost load FILE, ghost on|off|toggle, ghost beside on|off|toggle, markers load FILE, markers on|off|toggle, look skin|mannequin, deviation on|off|toggle, event NAME, play, pause, step N, seek SECONDS, speed X, wait N, screenshot FILE.png, resize W H, fullscreen on|off|toggle, quit";
 
 impl Command {
     /// Parses one command; words are separated by whitespace, file names are the rest of the line.
@@ -312,6 +316,12 @@ impl Command {
             ["ghost", switch] => parse_switch(switch)
                 .map(Command::Ghost)
                 .ok_or_else(|| bad("load FILE, on, off, toggle or beside")),
+            ["markers", "load", ..] => {
+                rest_path(2, "load FILE or on|off|toggle").map(Command::MarkersLoad)
+            }
+            ["markers", switch] => parse_switch(switch)
+                .map(Command::Markers)
+                .ok_or_else(|| bad("load FILE, on, off or toggle")),
             ["deviation", switch] => parse_switch(switch)
                 .map(Command::DeviationColors)
                 .ok_or_else(|| bad("on, off or toggle")),
@@ -371,6 +381,7 @@ impl Command {
                     "data",
                     "clip",
                     "motion",
+                    "markers",
                     "step",
                     "seek",
                     "speed",
@@ -466,6 +477,12 @@ mod tests {
                 Command::MotionLoad("07_01.bvh".into()),
             ),
             ("step -1", Command::StepFrames(-1)),
+            (
+                "markers load walk 1.trc",
+                Command::MarkersLoad("walk 1.trc".into()),
+            ),
+            ("markers toggle", Command::Markers(Switch::Toggle)),
+            ("markers off", Command::Markers(Switch::Off)),
             ("seek 1.5", Command::Seek(1.5)),
             ("speed 0.25", Command::Control(C::Speed(0.25))),
             ("pause", Command::Control(C::Animation(Switch::Off))),
@@ -558,6 +575,9 @@ mod tests {
             "limit show l_knee",
             "zoom",
             "name",
+            "markers",
+            "markers load",
+            "markers sideways",
         ] {
             let error = Command::parse(line).expect_err(line);
             assert!(

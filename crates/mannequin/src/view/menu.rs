@@ -72,6 +72,7 @@ enum FileAction {
     LoadClip,
     OpenMotion,
     CompareWith,
+    OpenMarkers,
     Screenshot,
 }
 
@@ -84,6 +85,7 @@ impl FileAction {
             FileAction::LoadClip => "Load clip",
             FileAction::OpenMotion => "Open motion (BVH, clip, data.txt)",
             FileAction::CompareWith => "Compare with (an expert's swing, as a ghost)",
+            FileAction::OpenMarkers => "Open markers (TRC, C3D: a trial beside its fit)",
             FileAction::Screenshot => "Screenshot",
         }
     }
@@ -97,6 +99,7 @@ impl FileAction {
             FileAction::LoadClip => Command::ClipLoad(path),
             FileAction::OpenMotion => Command::MotionLoad(path),
             FileAction::CompareWith => Command::GhostLoad(path),
+            FileAction::OpenMarkers => Command::MarkersLoad(path),
             FileAction::Screenshot => Command::Screenshot(path),
         }
     }
@@ -173,7 +176,7 @@ impl Menus {
         controls: &Controls,
         person: &Person<'_>,
         timeline: Timeline,
-        ghost: Option<GhostMenu>,
+        beside: Beside,
         eye_order: &str,
     ) -> Vec<Command> {
         let mut commands = Vec::new();
@@ -181,7 +184,7 @@ impl Menus {
             egui::MenuBar::new().ui(ui, |ui| {
                 self.file_menu(ui, controls, &mut commands);
                 stereo_menu(ui, controls, &mut commands);
-                play_menu(ui, controls, timeline, ghost, &mut commands);
+                play_menu(ui, controls, timeline, beside.ghost, &mut commands);
                 ui.menu_button("Human", |ui| {
                     if item(ui, "Change Size...", "H") {
                         self.open_size_dialog(person);
@@ -210,6 +213,17 @@ impl Menus {
                             chosen: None,
                             new_name: String::new(),
                         });
+                    }
+                    if let Some(shown) = beside.markers_shown {
+                        ui.separator();
+                        toggle(
+                            ui,
+                            "Markers (measured and model)",
+                            "M",
+                            shown,
+                            Command::Markers(Switch::Toggle),
+                            &mut commands,
+                        );
                     }
                 });
                 let mode = controls.effective_mode();
@@ -311,6 +325,7 @@ impl Menus {
             for action in [
                 FileAction::OpenMotion,
                 FileAction::CompareWith,
+                FileAction::OpenMarkers,
                 FileAction::LoadBody,
                 FileAction::SaveBody,
                 FileAction::LoadData,
@@ -729,6 +744,14 @@ pub struct Timeline {
     pub duration_s: f64,
 }
 
+/// What is drawn beside the body, when loaded: the menus show its switches.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Beside {
+    pub ghost: Option<GhostMenu>,
+    /// Whether a marker trial's markers are shown.
+    pub markers_shown: Option<bool>,
+}
+
 /// The expert's ghost, when one is loaded: what the Play menu shows of it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct GhostMenu {
@@ -886,6 +909,7 @@ pub fn shortcut(key: &Key, modifiers: ModifiersState) -> Option<Shortcut> {
             "4" => Command::Control(Control::StereoMode(StereoMode::Mono)),
             "e" => Command::Control(Control::SwapEyes),
             "g" => Command::Ghost(Switch::Toggle),
+            "m" => Command::Markers(Switch::Toggle),
             "d" => Command::DeviationColors(Switch::Toggle),
             "p" => Command::Screenshot(next_screenshot_name().into()),
             "h" => return Some(Shortcut::SizeDialog),
@@ -985,7 +1009,14 @@ mod tests {
                         position_s: 0.0,
                         duration_s: 8.0,
                     };
-                    menus.show(ui, &controls, &person, timeline, None, "assumed");
+                    menus.show(
+                        ui,
+                        &controls,
+                        &person,
+                        timeline,
+                        Beside::default(),
+                        "assumed",
+                    );
                 });
                 // No renderer here to take the font texture.
                 output.textures_delta.clear();

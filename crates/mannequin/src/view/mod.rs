@@ -10,6 +10,7 @@ mod newest;
 mod publish;
 mod script;
 mod stats;
+mod trial;
 
 use std::path::PathBuf;
 use std::time::Duration;
@@ -56,6 +57,17 @@ pub struct ViewArgs {
     /// seed's default body otherwise.
     #[arg(long, value_name = "PROFILE", requires = "ghost")]
     pub ghost_body: Option<PathBuf>,
+    /// A marker trial (TRC or C3D) to draw beside the motion fitted to it (`mannequin ik`):
+    /// its measured markers and the set's markers on the body, frame by frame.
+    #[arg(long, value_name = "FILE", requires = "set")]
+    pub markers: Option<PathBuf>,
+    /// The marker set of --markers and File › Open markers: built in (seed21, gait2354) or a
+    /// TOML file (see docs/markers.md).
+    #[arg(long, value_name = "SET")]
+    pub set: Option<String>,
+    /// The marker files' vertical axis (default: y for TRC, z for C3D).
+    #[arg(long, value_enum)]
+    pub up: Option<crate::ik_cmd::UpArg>,
     /// Commands to run, one a line (see docs/viewer.md).
     #[arg(long, value_name = "FILE")]
     pub script: Option<PathBuf>,

@@ -136,6 +136,8 @@ pub struct Stats {
     /// CPU time per present of the render loop itself (commands, animation, menus, recording,
     /// submit), without the time blocked on the GPU and the display.
     pub cpu_per_present: CpuSummary,
+    /// The marker trial, and what its last frame drew (`null` without one).
+    pub markers: Option<super::trial::TrialStats>,
 }
 
 /// The parts of the stats that are not in the eye book.
@@ -154,6 +156,7 @@ pub struct RunFacts<'a> {
     pub reports_dropped: u64,
     pub elapsed: Duration,
     pub cpu: &'a CpuTimes,
+    pub markers: Option<super::trial::TrialStats>,
 }
 
 impl Stats {
@@ -197,6 +200,7 @@ impl Stats {
                 0.0
             },
             cpu_per_present: facts.cpu.summary(),
+            markers: facts.markers,
         }
     }
 
@@ -248,6 +252,7 @@ mod tests {
                 reports_dropped: 0,
                 elapsed: Duration::from_secs(2),
                 cpu: &cpu,
+                markers: None,
             },
         );
         let json: serde_json::Value =
