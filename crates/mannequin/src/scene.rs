@@ -92,30 +92,46 @@ fn body_floor(body: &Body, centre: Vec3) -> Floor {
     }
 }
 
-/// The skin of one body before it is uploaded: its mesh in the bind pose (made on any thread;
-/// the viewer makes it on one of its own).
+/// The skin of one body before it is uploaded: its mesh in the bind pose, and its vertices a
+/// little inside for a ghost of the same body (made on any thread; the viewer makes it on one
+/// of its own).
 pub struct BodySkin {
     /// The measures the skin was made for.
     size: body::BodySize,
     mesh: skin::SkinnedMesh,
     bind: PosedBody,
+    inset: Vec<[f32; 3]>,
 }
+
+/// How far (in statures) the ghost's skin lies inside the person's: where both bodies
+/// coincide the person shows, and the ghost appears only where the two part.
+const GHOST_INSET_STATURES: f32 = 0.004;
 
 impl BodySkin {
     pub fn new(body: &Body) -> BodySkin {
+        let mesh = skin::skin_mesh(body);
+        let depth = GHOST_INSET_STATURES * body.standing_height();
+        let inset = mesh
+            .positions
+            .iter()
+            .zip(&mesh.normals)
+            .map(|(p, n)| (Vec3::from(*p) - depth * Vec3::from(*n)).to_array())
+            .collect();
         BodySkin {
             size: body.size().clone(),
-            mesh: skin::skin_mesh(body),
             bind: skin::bind_pose(body),
+            mesh,
+            inset,
         }
     }
 }
 
 /// The skin look's surface of one body: its mesh on the CPU (to ground and bound it, by the
-/// same formula the shader uses) and uploaded for the renderer.
+/// same formula the shader uses) and uploaded for the renderer, with the ghost's copy.
 pub struct SkinSurface {
     skin: BodySkin,
     gpu: Arc<render::SkinnedMesh>,
+    inset: Arc<render::SkinnedMesh>,
 }
 
 impl SkinSurface {
@@ -123,20 +139,13 @@ impl SkinSurface {
         SkinSurface::upload(ctx, BodySkin::new(body))
     }
 
-    /// Uploads a made skin: a copy into a host-visible buffer, small beside making it.
+    /// Uploads a made skin: copies into host-visible buffers, small beside making it.
     pub fn upload(ctx: &render::Context, skin: BodySkin) -> anyhow::Result<SkinSurface> {
-        let mesh = &skin.mesh;
-        let gpu = render::SkinnedMesh::new(
-            ctx,
-            &render::SkinnedMeshData {
-                positions: &mesh.positions,
-                normals: &mesh.normals,
-                joints: &mesh.joints,
-                weights: &mesh.weights,
-                indices: &mesh.indices,
-            },
-        )?;
-        Ok(SkinSurface { skin, gpu })
+        Ok(SkinSurface {
+            gpu: upload(ctx, &skin.mesh, &skin.mesh.positions)?,
+            inset: upload(ctx, &skin.mesh, &skin.inset)?,
+            skin,
+        })
     }
 
     /// Whether the skin was made for a body of these measures.
@@ -153,6 +162,26 @@ impl SkinSurface {
         ground: Ground,
         paint: impl Fn(Part) -> [f32; 4],
     ) -> SkinnedDraw {
+        self.draw_mesh(&self.gpu, posed, ground, paint)
+    }
+
+    /// A ghost of the same body in `posed`, all in `color`, just inside where the skin would be.
+    pub fn draw_ghost(
+        &self,
+        posed: &mut PosedBody,
+        ground: Ground,
+        color: [f32; 4],
+    ) -> SkinnedDraw {
+        self.draw_mesh(&self.inset, posed, ground, |_| color)
+    }
+
+    fn draw_mesh(
+        &self,
+        gpu: &Arc<render::SkinnedMesh>,
+        posed: &mut PosedBody,
+        ground: Ground,
+        paint: impl Fn(Part) -> [f32; 4],
+    ) -> SkinnedDraw {
         let motions = match ground {
             Ground::Contact => skin::ground(&self.skin.mesh, &self.skin.bind, posed),
             Ground::Capture => skin::joint_motions(&self.skin.bind, posed),
@@ -164,12 +193,30 @@ impl SkinSurface {
                 [lo.min(*p), hi.max(*p)]
             });
         SkinnedDraw {
-            mesh: self.gpu.clone(),
+            mesh: gpu.clone(),
             motions: motions.iter().map(|m| m.to_array()).collect(),
             colors: Part::ALL.map(&paint).to_vec(),
             bounds,
         }
     }
+}
+
+/// `mesh` uploaded with its vertices at `positions`.
+fn upload(
+    ctx: &render::Context,
+    mesh: &skin::SkinnedMesh,
+    positions: &[[f32; 3]],
+) -> anyhow::Result<Arc<render::SkinnedMesh>> {
+    Ok(render::SkinnedMesh::new(
+        ctx,
+        &render::SkinnedMeshData {
+            positions,
+            normals: &mesh.normals,
+            joints: &mesh.joints,
+            weights: &mesh.weights,
+            indices: &mesh.indices,
+        },
+    )?)
 }
 
 /// The skin look's scene: `surface` deformed by `posed` (grounded as `ground` says) on the

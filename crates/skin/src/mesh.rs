@@ -1,6 +1,6 @@
 //! The skinned mesh: plain arrays, one entry per vertex, as a GPU or a glTF file wants them.
 
-use body::{Body, Part, Pose, PosedBody, PART_COUNT};
+use body::{Axis, Body, Part, Pose, PosedBody, PART_COUNT};
 
 /// One joint per body part, indexed by [`Part::index`].
 pub const JOINT_COUNT: usize = PART_COUNT;
@@ -37,7 +37,16 @@ impl SkinnedMesh {
     }
 }
 
-/// The pose a mesh is built in: the body standing with every angle 0, on the floor.
+/// How far the arms are raised sideways in the bind pose, degrees: enough that a hanging hand
+/// is well clear of the thigh, so the skin never joins them (a join would stretch into a web
+/// whenever the arm moves away).
+const BIND_ABDUCTION_DEG: f32 = 10.0;
+
+/// The pose a mesh is built in: the body standing on the floor with every angle 0 but the
+/// shoulders', which hold the arms a little away from the body.
 pub fn bind_pose(body: &Body) -> PosedBody {
-    body.pose(&Pose::default())
+    let mut pose = Pose::default();
+    pose.set_angle(Part::LUpperArm, Axis::Z, BIND_ABDUCTION_DEG);
+    pose.set_angle(Part::RUpperArm, Axis::Z, -BIND_ABDUCTION_DEG);
+    body.pose(&pose)
 }

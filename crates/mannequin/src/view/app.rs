@@ -24,7 +24,7 @@ use winit::window::{Fullscreen, Window, WindowId};
 
 use super::command::{Command, StereoMode, Switch};
 use super::controls::Controls;
-use super::ghost::Ghost;
+use super::ghost::{Ghost, GHOST_COLOR};
 use super::gpu::{FrameRequest, UiFrame, WindowGpu};
 use super::menu::{shortcut, Beside, GhostMenu, Menus, Person, Shortcut, Timeline};
 use super::newest::Newest;
@@ -567,9 +567,16 @@ impl App {
                 self.controls.frame,
                 &mut self.ghost_posed,
             );
-            scene
-                .primitives
-                .extend(ghost.primitives(&self.motion.body, &self.ghost_posed));
+            match skin {
+                Some(surface) => scene.skinned.push(surface.draw_ghost(
+                    &mut self.ghost_posed,
+                    ghost.ground(),
+                    GHOST_COLOR,
+                )),
+                None => scene
+                    .primitives
+                    .extend(ghost.primitives(&self.motion.body, &self.ghost_posed)),
+            }
         }
         if let Some(trial) = &mut self.trial {
             if trial.shown {

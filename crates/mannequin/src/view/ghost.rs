@@ -15,8 +15,8 @@ use crate::report::heat_color_linear;
 use crate::scene::body_primitives;
 
 /// The ghost's colour (linear RGB): a pale grey-blue that no part of the trainee has.
-const GHOST_COLOR: [f32; 4] = [0.55, 0.62, 0.75, 1.0];
-/// The ghost is drawn a little thinner, so where both bodies coincide the trainee shows and
+pub const GHOST_COLOR: [f32; 4] = [0.55, 0.62, 0.75, 1.0];
+/// The ghost's boxes and spheres are drawn a little thinner (its skin a little inside), so where both bodies coincide the trainee shows and
 /// the ghost appears only where the expert's body leaves the trainee's.
 const GHOST_THINNING: f32 = 0.97;
 /// Beside the trainee, the ghost stands this many statures to the right (world +x, the
@@ -133,6 +133,11 @@ impl Ghost {
         for part in &mut out.parts {
             *part = placement * *part;
         }
+    }
+
+    /// How the expert's motion meets the floor.
+    pub fn ground(&self) -> body::Ground {
+        self.analysis.expert.clip.ground
     }
 
     /// The ghost's primitives for the expert posed in `posed`.
