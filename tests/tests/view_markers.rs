@@ -105,6 +105,9 @@ fn markers_at_frame(dir: &Path, motion: &str, trial: &str, extra: &[&str]) -> Va
     let (stats, stderr) = view_ok(&args, dir);
     assert_eq!(stats["validation_errors"], 0, "{stderr}");
     assert_eq!(stats["script_errors"], Value::Array(Vec::new()), "{stats}");
+    // The fit holds every joint inside the person's ranges, read back from BVH too (float
+    // noise at a bound is no violation): no part is tinted.
+    assert_eq!(stats["limit_violations"], 0, "{motion}: {stats}");
     stats["markers"].clone()
 }
 

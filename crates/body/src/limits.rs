@@ -6,6 +6,11 @@
 use crate::pose::Pose;
 use crate::skeleton::{Axis, Joint, Side, JOINT_COUNT};
 
+/// How far past a bound an angle may lie and still be inside: a motion held at a bound and
+/// read back from a file (a BVH retargeted onto the same body) carries float noise of about a
+/// millionth of a degree there, which is no violation.
+pub const RANGE_TOLERANCE_DEG: f32 = 1e-3;
+
 /// The allowed interval of one rotation, degrees, `min <= max`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Range {
@@ -19,14 +24,14 @@ impl Range {
     }
 
     pub fn contains(&self, value: f32) -> bool {
-        value >= self.min && value <= self.max
+        self.exceeded_bound(value).is_none()
     }
 
-    /// The bound a value lies beyond, if any.
+    /// The bound a value lies beyond by more than [`RANGE_TOLERANCE_DEG`], if any.
     pub fn exceeded_bound(&self, value: f32) -> Option<f32> {
-        if value < self.min {
+        if value < self.min - RANGE_TOLERANCE_DEG {
             Some(self.min)
-        } else if value > self.max {
+        } else if value > self.max + RANGE_TOLERANCE_DEG {
             Some(self.max)
         } else {
             None
@@ -181,6 +186,11 @@ mod tests {
         assert_eq!(range.exceeded_bound(25.0), Some(20.0));
         assert_eq!(range.exceeded_bound(-11.0), Some(-10.0));
         assert_eq!(range.exceeded_bound(5.0), None);
+        // Float noise at a bound is inside; a hundredth of a degree past it is not.
+        assert!(range.contains(20.0 + RANGE_TOLERANCE_DEG / 2.0));
+        assert!(range.contains(-10.0 - RANGE_TOLERANCE_DEG / 2.0));
+        assert_eq!(range.exceeded_bound(20.01), Some(20.0));
+        assert!(!Range::new(0.0, 0.0).contains(-0.01));
         assert_eq!(range.clamp(25.0), 20.0);
     }
 }
