@@ -1051,6 +1051,10 @@ mod tests {
             shortcut(&Key::Character("h".into()), none),
             Some(Shortcut::SizeDialog)
         ));
+        assert!(matches!(
+            shortcut(&Key::Character("M".into()), none),
+            Some(Shortcut::Command(Command::Markers(Switch::Toggle)))
+        ));
         assert!(shortcut(&Key::Character("r".into()), ModifiersState::CONTROL).is_none());
         assert!(shortcut(&Key::Character("q".into()), none).is_none());
     }

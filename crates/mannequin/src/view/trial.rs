@@ -192,3 +192,41 @@ fn sphere(at: Vec3, radius: f32, color: [f32; 4]) -> Primitive {
         color,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use body::Profile;
+
+    /// Three frames at 10 Hz of the seed21 set on the default body, standing.
+    fn trial() -> Trial {
+        let set = MarkerSet::named_or_file("seed21").expect("built in");
+        let body = Body::new(Profile::default().size);
+        let placed = set.place(&body);
+        let standing = body.pose(&Pose::default());
+        let recorded = placed.record(&[standing.clone(), standing.clone(), standing], 10.0);
+        let matched = set.match_names(&recorded.names);
+        Trial {
+            file: "standing.trc".into(),
+            shared: (0..set.markers.len()).collect(),
+            captured: PosedBody::default(),
+            measured: recorded,
+            placed,
+            set,
+            matched,
+            shown: true,
+            drawn: None,
+        }
+    }
+
+    #[test]
+    fn the_trial_frame_follows_the_motion_time_and_holds_at_the_ends() {
+        let trial = trial();
+        assert_eq!(trial.frame_at(0.0, 0), 0);
+        assert_eq!(trial.frame_at(0.14, 0), 1);
+        assert_eq!(trial.frame_at(0.16, 0), 2);
+        assert_eq!(trial.frame_at(0.1, 1), 2, "a reference frame left out");
+        assert_eq!(trial.frame_at(5.0, 0), 2);
+        assert_eq!(trial.frame_at(-1.0, 0), 0);
+    }
+}
