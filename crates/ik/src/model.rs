@@ -2,6 +2,11 @@
 //! angles per joint), their bounds from the person's joint limits, forward kinematics in f64
 //! and each marker's derivative with respect to every variable above it (the analytic
 //! Jacobian: a rotation about axis `a` at pivot `o` moves a point `m` by `a × (m − o)`).
+//!
+//! The variables form a tree, as the parts do: a marker moves with the variables of its part's
+//! chain only (its part's, its parent's, … the root's). [`Model::chain`] lists them, each
+//! variable followed by its ancestors, which is all the solver needs to keep its normal
+//! equations sparse.
 
 use body::{
     Axis, Body, Ground, Joint, JointLimits, Part, Pose, PosedBody, JOINT_COUNT, PART_COUNT,
@@ -15,6 +20,9 @@ use markers::PlacedSet;
 pub const VARS: usize = 6 + 3 * JOINT_COUNT;
 const ROOT_ROTATION: usize = 3;
 const DEGREE: f64 = std::f64::consts::PI / 180.0;
+/// The longest chain of variables: a hand's (the root's six, then the waist, chest, shoulder,
+/// elbow and wrist, three each at most).
+pub const DEPTH: usize = 6 + 3 * 5;
 
 pub fn joint_var(joint: Joint, axis: Axis) -> usize {
     6 + 3 * joint.index() + axis.index()
@@ -110,11 +118,14 @@ struct ModelMarker {
     weight: f64,
 }
 
-/// Every part's world rotation and joint position for one state.
+/// Every part's world rotation and joint position for one state, and the world axes its three
+/// angles turn about (the x-y-z order's: the parent's x, the parent's y turned by x, the part's
+/// own z; the world's axes for the root).
 #[derive(Clone, Debug)]
 pub struct Frames {
     rotation: [DMat3; PART_COUNT],
     origin: [DVec3; PART_COUNT],
+    axes: [[DVec3; 3]; PART_COUNT],
 }
 
 pub struct Model {
@@ -125,8 +136,17 @@ pub struct Model {
     /// Bounds per variable: ±∞ for the root, the person's range for each joint axis.
     pub lower: [f64; VARS],
     pub upper: [f64; VARS],
-    /// Each part's ancestors, itself first, down to the base.
-    chains: [Vec<Part>; PART_COUNT],
+    /// Each part's joint (none for the base).
+    joints: [Option<Joint>; PART_COUNT],
+    /// The part each variable turns or moves.
+    var_parts: [Part; VARS],
+    /// The free variables of each part's chain: its own last, z before x, the root's
+    /// translation x last. Every variable in it is followed by all its ancestors.
+    part_chains: [Vec<usize>; PART_COUNT],
+    /// Each free variable's chain: itself, then its ancestors (empty for a fixed variable).
+    var_chains: [Vec<usize>; VARS],
+    /// The free variables, ancestors before descendants.
+    order: Vec<usize>,
 }
 
 impl Model {
@@ -144,7 +164,37 @@ impl Model {
                 upper[joint_var(joint, axis)] = f64::from(range.max);
             }
         }
+        let joints = Part::ALL.map(Part::joint);
+        let is_free = |v: usize| lower[v] < upper[v];
+        let mut var_parts = [Part::Base; VARS];
+        let mut part_chains: [Vec<usize>; PART_COUNT] = Default::default();
+        let mut var_chains: [Vec<usize>; VARS] = std::array::from_fn(|_| Vec::new());
+        let mut order = Vec::with_capacity(VARS);
+        for part in Part::TOP_DOWN {
+            let own: Vec<usize> = match joints[part.index()] {
+                Some(joint) => Axis::ALL.map(|axis| joint_var(joint, axis)).to_vec(),
+                None => (0..6).collect(),
+            };
+            let mut chain = part
+                .parent()
+                .map_or(Vec::new(), |p| part_chains[p.index()].clone());
+            for v in own {
+                var_parts[v] = part;
+                if is_free(v) {
+                    chain.insert(0, v);
+                    var_chains[v] = chain.clone();
+                    order.push(v);
+                }
+            }
+            assert!(chain.len() <= DEPTH, "{part:?}: {} variables", chain.len());
+            part_chains[part.index()] = chain;
+        }
         Model {
+            joints,
+            var_parts,
+            part_chains,
+            var_chains,
+            order,
             offsets: Part::ALL.map(|p| body.rest_offset(p).as_dvec3()),
             base_rest: standing.joint_position(Part::Base).as_dvec3(),
             markers: set
@@ -158,9 +208,17 @@ impl Model {
                 .collect(),
             lower,
             upper,
-            chains: Part::ALL
-                .map(|part| std::iter::successors(Some(part), |p| p.parent()).collect()),
         }
+    }
+
+    /// A free variable's chain: itself, then every free variable above it.
+    pub fn chain(&self, var: usize) -> &[usize] {
+        &self.var_chains[var]
+    }
+
+    /// The free variables, every one after its ancestors.
+    pub fn order(&self) -> &[usize] {
+        &self.order
     }
 
     pub fn marker_count(&self) -> usize {
@@ -180,21 +238,26 @@ impl Model {
         let mut frames = Frames {
             rotation: [DMat3::IDENTITY; PART_COUNT],
             origin: [DVec3::ZERO; PART_COUNT],
+            axes: [[DVec3::X, DVec3::Y, DVec3::Z]; PART_COUNT],
         };
         for part in Part::TOP_DOWN {
             let i = part.index();
-            match (part.parent(), part.joint()) {
+            match (part.parent(), self.joints[i]) {
                 (Some(parent), Some(joint)) => {
                     let p = parent.index();
+                    let basis = frames.rotation[p];
                     let a = &state.angles[3 * joint.index()..3 * joint.index() + 3];
-                    frames.rotation[i] = frames.rotation[p]
-                        * DMat3::from_euler(
-                            EulerRot::XYZ,
-                            a[0] * DEGREE,
-                            a[1] * DEGREE,
-                            a[2] * DEGREE,
-                        );
-                    frames.origin[i] = frames.origin[p] + frames.rotation[p] * self.offsets[i];
+                    let (sx, cx) = (a[0] * DEGREE).sin_cos();
+                    let (sy, cy) = (a[1] * DEGREE).sin_cos();
+                    let (sz, cz) = (a[2] * DEGREE).sin_cos();
+                    // basis · Rx · Ry · Rz, one column at a time.
+                    let y1 = basis.y_axis * cx + basis.z_axis * sx;
+                    let z1 = basis.z_axis * cx - basis.y_axis * sx;
+                    let x2 = basis.x_axis * cy - z1 * sy;
+                    let z2 = basis.x_axis * sy + z1 * cy;
+                    frames.rotation[i] = DMat3::from_cols(x2 * cz + y1 * sz, y1 * cz - x2 * sz, z2);
+                    frames.axes[i] = [basis.x_axis, y1, z2];
+                    frames.origin[i] = frames.origin[p] + basis * self.offsets[i];
                 }
                 _ => {
                     frames.rotation[i] = DMat3::from_quat(state.root);
@@ -222,43 +285,28 @@ impl Model {
         frames.origin[m.part.index()] + frames.rotation[m.part.index()] * m.local
     }
 
-    /// Calls `column(var, ∂position/∂var)` for every free variable that moves the marker at
-    /// world position `at`.
+    /// The variables that move `marker` (its part's chain) and, in `columns`, the derivative of
+    /// its world position `at` with respect to each.
     pub fn derivatives(
         &self,
         frames: &Frames,
-        state: &State,
         marker: usize,
         at: DVec3,
-        mut column: impl FnMut(usize, DVec3),
-    ) {
-        for &part in &self.chains[self.markers[marker].part.index()] {
-            let i = part.index();
-            let lever = at - frames.origin[i];
-            match (part.parent(), part.joint()) {
-                (Some(parent), Some(joint)) => {
-                    let basis = frames.rotation[parent.index()];
-                    let x_angle = state.angles[3 * joint.index()] * DEGREE;
-                    let axes = [
-                        basis.x_axis,
-                        basis.y_axis * x_angle.cos() + basis.z_axis * x_angle.sin(),
-                        frames.rotation[i].z_axis,
-                    ];
-                    for (k, axis) in axes.into_iter().enumerate() {
-                        let var = 6 + 3 * joint.index() + k;
-                        if self.is_free(var) {
-                            column(var, axis.cross(lever) * DEGREE);
-                        }
-                    }
-                }
-                _ => {
-                    for (k, axis) in [DVec3::X, DVec3::Y, DVec3::Z].into_iter().enumerate() {
-                        column(k, axis);
-                        column(ROOT_ROTATION + k, axis.cross(lever));
-                    }
-                }
-            }
+        columns: &mut [DVec3; DEPTH],
+    ) -> &[usize] {
+        let vars = &self.part_chains[self.markers[marker].part.index()];
+        for (column, &var) in columns.iter_mut().zip(vars) {
+            let part = self.var_parts[var].index();
+            let lever = at - frames.origin[part];
+            *column = if var < ROOT_ROTATION {
+                frames.axes[part][var]
+            } else if var < 6 {
+                frames.axes[part][var - ROOT_ROTATION].cross(lever)
+            } else {
+                frames.axes[part][(var - 6) % 3].cross(lever) * DEGREE
+            };
         }
+        vars
     }
 
     /// `state` moved by `step` (a full variable vector), every joint angle kept inside its
@@ -334,8 +382,9 @@ mod tests {
         let frames = model.forward(&state);
         for marker in 0..model.marker_count() {
             let at = model.marker_position(&frames, marker);
-            let mut checked = 0;
-            model.derivatives(&frames, &state, marker, at, |var, analytic| {
+            let mut columns = [DVec3::ZERO; DEPTH];
+            let vars = model.derivatives(&frames, marker, at, &mut columns);
+            for (&var, &analytic) in vars.iter().zip(&columns) {
                 let h = if var < 6 { 1e-6 } else { 1e-4 };
                 let mut step = [0.0; VARS];
                 step[var] = h;
@@ -349,12 +398,8 @@ mod tests {
                     analytic.distance(numeric) < 1e-6 * (1.0 + numeric.length()),
                     "marker {marker} var {var}: {analytic} vs {numeric}"
                 );
-                checked += 1;
-            });
-            assert!(
-                checked >= 6,
-                "marker {marker}: {checked} derivatives checked"
-            );
+            }
+            assert!(vars.len() >= 6, "marker {marker}: {vars:?}");
         }
     }
 

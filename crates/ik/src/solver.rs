@@ -9,7 +9,7 @@
 //! on the abdomen, a wrist with no marker on the hand. It is small enough that a joint the
 //! markers do see moves by hundredths of a degree for it.
 
-use crate::model::{Model, State, VARS};
+use crate::model::{Model, State, DEPTH, VARS};
 use glam::{DVec3, Vec3};
 
 #[derive(Clone, Copy, Debug)]
@@ -40,11 +40,23 @@ pub struct Outcome {
     pub cost: f64,
 }
 
-/// The weighted squared error and, with `linear`, its Gauss–Newton normal equations
-/// (`hessian` = JᵀWJ, `gradient` = JᵀW r).
-struct Linear {
-    hessian: Vec<f64>,
+/// The Gauss–Newton normal equations (`hessian` = JᵀWJ, `gradient` = JᵀW r) in the tree's own
+/// layout: `hessian[v][d]` couples variable `v` with the `d`-th variable of its chain (`d` = 0:
+/// itself). Two variables on different branches (an arm's and a leg's) move no marker
+/// together, so these are all the entries that are not zero.
+#[derive(Clone)]
+struct Normal {
+    hessian: [[f64; DEPTH]; VARS],
     gradient: [f64; VARS],
+}
+
+impl Normal {
+    fn zero() -> Normal {
+        Normal {
+            hessian: [[0.0; DEPTH]; VARS],
+            gradient: [0.0; VARS],
+        }
+    }
 }
 
 /// ω Σ qⱼ² over the joint angles that can move.
@@ -73,24 +85,25 @@ fn cost(model: &Model, state: &State, measured: &[Vec3], prior_weight: f64) -> f
             .sum::<f64>()
 }
 
+/// The cost at `state` and, in `out`, its normal equations.
 fn linearise(
     model: &Model,
     state: &State,
     measured: &[Vec3],
     prior_weight: f64,
-    out: &mut Linear,
+    out: &mut Normal,
 ) -> f64 {
-    out.hessian.fill(0.0);
+    out.hessian = [[0.0; DEPTH]; VARS];
     out.gradient = [0.0; VARS];
     for (k, q) in state.angles.iter().enumerate() {
         if model.is_free(6 + k) {
             out.gradient[6 + k] = prior_weight * q;
-            out.hessian[(6 + k) * VARS + 6 + k] = prior_weight;
+            out.hessian[6 + k][0] = prior_weight;
         }
     }
     let frames = model.forward(state);
     let mut total = prior(model, state, prior_weight);
-    let mut columns: Vec<(usize, DVec3)> = Vec::with_capacity(32);
+    let mut columns = [DVec3::ZERO; DEPTH];
     for (i, x) in measured.iter().enumerate() {
         if !x.is_finite() {
             continue;
@@ -99,56 +112,57 @@ fn linearise(
         let at = model.marker_position(&frames, i);
         let residual = at - x.as_dvec3();
         total += w * residual.length_squared();
-        columns.clear();
-        model.derivatives(&frames, state, i, at, |var, d| columns.push((var, d)));
-        for (a, &(va, da)) in columns.iter().enumerate() {
-            out.gradient[va] += w * da.dot(residual);
-            for &(vb, db) in &columns[..=a] {
-                let h = w * da.dot(db);
-                out.hessian[va * VARS + vb] += h;
-                if va != vb {
-                    out.hessian[vb * VARS + va] += h;
-                }
+        let vars = model.derivatives(&frames, i, at, &mut columns);
+        let columns = &columns[..vars.len()];
+        for (a, (&var, column)) in vars.iter().zip(columns).enumerate() {
+            out.gradient[var] += w * column.dot(residual);
+            // The variables after `var` in the marker's chain are `var`'s own chain.
+            for (h, other) in out.hessian[var].iter_mut().zip(&columns[a..]) {
+                *h += w * column.dot(*other);
             }
         }
     }
     total
 }
 
-/// Solves `a x = b` for a symmetric positive definite `a` (n × n, row-major) in place;
-/// `false` if `a` is not positive definite.
-fn cholesky_solve(a: &mut [f64], b: &mut [f64], n: usize) -> bool {
-    for j in 0..n {
-        let mut d = a[j * n + j];
-        for k in 0..j {
-            d -= a[j * n + k] * a[j * n + k];
-        }
-        if d <= 0.0 || !d.is_finite() {
+/// Solves `a x = b` in place for a symmetric positive definite `a` in [`Normal`]'s layout, by
+/// Featherstone's LᵀL factorisation for branching chains: leaves first, it fills in nothing,
+/// so it costs Σ depth² instead of the dense n³. Only the variables of `model.order()` take
+/// part. `false` if `a` is not positive definite.
+fn tree_solve(model: &Model, a: &mut [[f64; DEPTH]; VARS], b: &mut [f64; VARS]) -> bool {
+    for &k in model.order().iter().rev() {
+        let chain = model.chain(k);
+        let pivot = a[k][0];
+        if pivot <= 0.0 || !pivot.is_finite() {
             return false;
         }
-        let d = d.sqrt();
-        a[j * n + j] = d;
-        for i in j + 1..n {
-            let mut s = a[i * n + j];
-            for k in 0..j {
-                s -= a[i * n + k] * a[j * n + k];
+        let diagonal = pivot.sqrt();
+        a[k][0] = diagonal;
+        for value in &mut a[k][1..chain.len()] {
+            *value /= diagonal;
+        }
+        let row = a[k];
+        for (d, &ancestor) in chain.iter().enumerate().skip(1) {
+            // a[ancestor][e] couples it with chain[d + e], its e-th ancestor.
+            for (value, l) in a[ancestor].iter_mut().zip(&row[d..chain.len()]) {
+                *value -= row[d] * l;
             }
-            a[i * n + j] = s / d;
         }
     }
-    for i in 0..n {
-        let mut s = b[i];
-        for k in 0..i {
-            s -= a[i * n + k] * b[k];
+    // Lᵀ y = b, leaves first; then L x = y, root first.
+    for &k in model.order().iter().rev() {
+        let chain = model.chain(k);
+        b[k] /= a[k][0];
+        for (d, &ancestor) in chain.iter().enumerate().skip(1) {
+            b[ancestor] -= a[k][d] * b[k];
         }
-        b[i] = s / a[i * n + i];
     }
-    for i in (0..n).rev() {
-        let mut s = b[i];
-        for k in i + 1..n {
-            s -= a[k * n + i] * b[k];
+    for &k in model.order() {
+        let chain = model.chain(k);
+        for (d, &ancestor) in chain.iter().enumerate().skip(1) {
+            b[k] -= a[k][d] * b[ancestor];
         }
-        b[i] = s / a[i * n + i];
+        b[k] /= a[k][0];
     }
     true
 }
@@ -157,8 +171,9 @@ fn cholesky_solve(a: &mut [f64], b: &mut [f64], n: usize) -> bool {
 pub struct Solver<'a> {
     model: &'a Model,
     settings: Settings,
-    linear: Linear,
-    reduced: Vec<f64>,
+    normal: Normal,
+    /// The damped system of one step.
+    damped: Normal,
 }
 
 impl<'a> Solver<'a> {
@@ -166,11 +181,8 @@ impl<'a> Solver<'a> {
         Solver {
             model,
             settings,
-            linear: Linear {
-                hessian: vec![0.0; VARS * VARS],
-                gradient: [0.0; VARS],
-            },
-            reduced: Vec::with_capacity(VARS * VARS),
+            normal: Normal::zero(),
+            damped: Normal::zero(),
         }
     }
 
@@ -178,54 +190,64 @@ impl<'a> Solver<'a> {
         self.model
     }
 
+    /// The damped Gauss–Newton step over the variables not `held`, or `None` when that system
+    /// is not positive definite.
+    fn step(&mut self, held: &[bool; VARS], lambda: f64, scale: f64) -> Option<[f64; VARS]> {
+        let model = self.model;
+        let (normal, damped) = (&self.normal, &mut self.damped);
+        for &v in model.order() {
+            let chain = model.chain(v);
+            if held[v] {
+                // 1 on the diagonal, 0 elsewhere and in b: the step leaves it where it is.
+                damped.hessian[v] = [0.0; DEPTH];
+                damped.hessian[v][0] = 1.0;
+                damped.gradient[v] = 0.0;
+                continue;
+            }
+            for (d, &other) in chain.iter().enumerate() {
+                damped.hessian[v][d] = if held[other] {
+                    0.0
+                } else {
+                    normal.hessian[v][d]
+                };
+            }
+            // Marquardt's scaling, with a floor so that a variable no marker sees stays where
+            // it is instead of making the system singular.
+            let diagonal = normal.hessian[v][0];
+            damped.hessian[v][0] = diagonal + lambda * (diagonal + 1e-9 * scale);
+            damped.gradient[v] = -normal.gradient[v];
+        }
+        tree_solve(model, &mut damped.hessian, &mut damped.gradient).then_some(damped.gradient)
+    }
+
     /// Improves `state` (the warm start: the previous frame's solution) towards the markers
     /// `measured` (in set order, NaN where missing).
     pub fn solve(&mut self, state: &mut State, measured: &[Vec3]) -> Outcome {
         let model = self.model;
+        let prior_weight = self.settings.prior_weight;
         *state = model.projected(state);
         let mut lambda = 1e-3;
-        let mut current = linearise(
-            model,
-            state,
-            measured,
-            self.settings.prior_weight,
-            &mut self.linear,
-        );
-        let mut free: Vec<usize> = Vec::with_capacity(VARS);
+        let mut current = linearise(model, state, measured, prior_weight, &mut self.normal);
         for iteration in 1..=self.settings.max_iterations {
-            let g = &self.linear.gradient;
-            free.clear();
-            free.extend((0..VARS).filter(|&v| {
-                let at_lower = v >= 6 && state.angles[v - 6] <= model.lower[v] && g[v] > 0.0;
-                let at_upper = v >= 6 && state.angles[v - 6] >= model.upper[v] && g[v] < 0.0;
-                (v < 6 || model.is_free(v)) && !at_lower && !at_upper
-            }));
-            let n = free.len();
-            let scale = (0..n)
-                .map(|i| self.linear.hessian[free[i] * VARS + free[i]])
+            let g = &self.normal.gradient;
+            let mut held = [false; VARS];
+            for &v in model.order().iter().filter(|&&v| v >= 6) {
+                let angle = state.angles[v - 6];
+                held[v] = (angle <= model.lower[v] && g[v] > 0.0)
+                    || (angle >= model.upper[v] && g[v] < 0.0);
+            }
+            let scale = model
+                .order()
+                .iter()
+                .filter(|&&v| !held[v])
+                .map(|&v| self.normal.hessian[v][0])
                 .fold(0.0, f64::max)
                 .max(1e-300);
             let mut accepted = None;
             for _ in 0..12 {
-                self.reduced.clear();
-                for &a in &free {
-                    for &b in &free {
-                        self.reduced.push(self.linear.hessian[a * VARS + b]);
-                    }
-                }
-                for i in 0..n {
-                    // Marquardt's scaling, with a floor so that a variable no marker sees
-                    // stays where it is instead of making the system singular.
-                    self.reduced[i * n + i] += lambda * (self.reduced[i * n + i] + 1e-9 * scale);
-                }
-                let mut rhs: Vec<f64> = free.iter().map(|&v| -g[v]).collect();
-                if cholesky_solve(&mut self.reduced, &mut rhs, n) {
-                    let mut step = [0.0; VARS];
-                    for (&v, s) in free.iter().zip(&rhs) {
-                        step[v] = *s;
-                    }
+                if let Some(step) = self.step(&held, lambda, scale) {
                     let trial = model.stepped(state, &step);
-                    let trial_cost = cost(model, &trial, measured, self.settings.prior_weight);
+                    let trial_cost = cost(model, &trial, measured, prior_weight);
                     if trial_cost < current && trial.is_finite() {
                         accepted = Some((trial, trial_cost));
                         lambda = (lambda * 0.2).max(1e-12);
@@ -244,20 +266,14 @@ impl<'a> Solver<'a> {
             };
             let decrease = current - next_cost;
             *state = next;
-            current = linearise(
-                model,
-                state,
-                measured,
-                self.settings.prior_weight,
-                &mut self.linear,
-            );
-            if decrease <= self.settings.relative_tolerance * current + 1e-18 {
+            if decrease <= self.settings.relative_tolerance * next_cost + 1e-18 {
                 return Outcome {
                     iterations: iteration,
                     converged: true,
-                    cost: current,
+                    cost: next_cost,
                 };
             }
+            current = linearise(model, state, measured, prior_weight, &mut self.normal);
         }
         Outcome {
             iterations: self.settings.max_iterations,
@@ -270,14 +286,56 @@ impl<'a> Solver<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use body::{Body, Profile};
+
+    /// `a x` for `a` in [`Normal`]'s layout (each stored entry stands for two, but the diagonal).
+    fn times(model: &Model, a: &[[f64; DEPTH]; VARS], x: &[f64; VARS]) -> [f64; VARS] {
+        let mut out = [0.0; VARS];
+        for &v in model.order() {
+            for (d, &other) in model.chain(v).iter().enumerate() {
+                out[v] += a[v][d] * x[other];
+                if d > 0 {
+                    out[other] += a[v][d] * x[v];
+                }
+            }
+        }
+        out
+    }
 
     #[test]
-    fn cholesky_solves_a_small_system() {
-        let mut a = vec![4.0, 2.0, 2.0, 3.0];
-        let mut b = vec![2.0, 1.0];
-        assert!(cholesky_solve(&mut a, &mut b, 2));
-        assert!((b[0] - 0.5).abs() < 1e-12 && b[1].abs() < 1e-12, "{b:?}");
-        let mut singular = vec![1.0, 1.0, 1.0, 1.0];
-        assert!(!cholesky_solve(&mut singular, &mut [1.0, 2.0], 2));
+    fn the_tree_factorisation_solves_the_normal_equations() {
+        let profile = Profile::from_stature(1.75, "t").expect("profile");
+        let body = Body::new(profile.size.clone());
+        let set = markers::MarkerSet::named_or_file("gait2354").expect("set");
+        let model = Model::new(&body, &profile.limits, &set.place(&body));
+        let state = State::default();
+        let frames = model.forward(&state);
+        // Every marker 1 cm off along a different direction.
+        let measured: Vec<Vec3> = (0..model.marker_count())
+            .map(|i| {
+                let off = DVec3::new((i as f64).sin(), (i as f64).cos(), 0.5) * 0.01;
+                (model.marker_position(&frames, i) + off).as_vec3()
+            })
+            .collect();
+        let mut normal = Normal::zero();
+        linearise(&model, &state, &measured, 1e-7, &mut normal);
+        let original = normal.clone();
+        let mut x = normal.gradient;
+        assert!(tree_solve(&model, &mut normal.hessian, &mut x));
+        let back = times(&model, &original.hessian, &x);
+        let largest = original
+            .gradient
+            .iter()
+            .fold(0.0, |m: f64, g| m.max(g.abs()));
+        for &v in model.order() {
+            assert!(
+                (back[v] - original.gradient[v]).abs() < 1e-9 * largest,
+                "variable {v}: {} vs {}",
+                back[v],
+                original.gradient[v]
+            );
+        }
+        let mut singular = [[0.0; DEPTH]; VARS];
+        assert!(!tree_solve(&model, &mut singular, &mut [1.0; VARS]));
     }
 }
