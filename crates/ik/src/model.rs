@@ -6,7 +6,8 @@
 //! The variables form a tree, as the parts do: a marker moves with the variables of its part's
 //! chain only (its part's, its parent's, … the root's). [`Model::chain`] lists them, each
 //! variable followed by its ancestors, which is all the solver needs to keep its normal
-//! equations sparse.
+//! equations sparse. Each variable moves every point of its part's subtree alike, by a
+//! [`Twist`]: the Jacobian of any marker is the twists of its chain applied to its position.
 
 use body::{
     Axis, Body, Ground, Joint, JointLimits, Part, Pose, PosedBody, JOINT_COUNT, PART_COUNT,
@@ -110,6 +111,21 @@ impl State {
     }
 }
 
+/// How one variable moves the points of its part's subtree: a point at `p` (from the base's
+/// joint, [`Model::centre`]) moves by `linear + angular × p` per unit of the variable (a metre,
+/// a radian turned, or a degree of a joint angle).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Twist {
+    pub angular: DVec3,
+    pub linear: DVec3,
+}
+
+impl Twist {
+    pub fn at(&self, p: DVec3) -> DVec3 {
+        self.linear + self.angular.cross(p)
+    }
+}
+
 /// One marker on the model: its part, where on it, how much it counts.
 #[derive(Clone, Copy, Debug)]
 struct ModelMarker {
@@ -140,12 +156,11 @@ pub struct Model {
     joints: [Option<Joint>; PART_COUNT],
     /// The part each variable turns or moves.
     var_parts: [Part; VARS],
-    /// The free variables of each part's chain: its own last, z before x, the root's
-    /// translation x last. Every variable in it is followed by all its ancestors.
-    part_chains: [Vec<usize>; PART_COUNT],
-    /// Each free variable's chain: itself, then its ancestors (empty for a fixed variable).
+    /// Each solved variable's chain: itself, then its ancestors (empty for the others).
     var_chains: [Vec<usize>; VARS],
-    /// The free variables, ancestors before descendants.
+    /// The variables solved for, ancestors before descendants: the free ones (see
+    /// [`Model::is_free`]) of the parts that carry a marker or have one below them. The others
+    /// move no marker and stay where the state has them.
     order: Vec<usize>,
 }
 
@@ -165,7 +180,13 @@ impl Model {
             }
         }
         let joints = Part::ALL.map(Part::joint);
-        let is_free = |v: usize| lower[v] < upper[v];
+        let mut carries_markers = [false; PART_COUNT];
+        for marker in &set.markers {
+            for part in std::iter::successors(Some(marker.part), |p| p.parent()) {
+                carries_markers[part.index()] = true;
+            }
+        }
+        let solved = |v: usize| lower[v] < upper[v];
         let mut var_parts = [Part::Base; VARS];
         let mut part_chains: [Vec<usize>; PART_COUNT] = Default::default();
         let mut var_chains: [Vec<usize>; VARS] = std::array::from_fn(|_| Vec::new());
@@ -180,7 +201,7 @@ impl Model {
                 .map_or(Vec::new(), |p| part_chains[p.index()].clone());
             for v in own {
                 var_parts[v] = part;
-                if is_free(v) {
+                if solved(v) && carries_markers[part.index()] {
                     chain.insert(0, v);
                     var_chains[v] = chain.clone();
                     order.push(v);
@@ -192,7 +213,6 @@ impl Model {
         Model {
             joints,
             var_parts,
-            part_chains,
             var_chains,
             order,
             offsets: Part::ALL.map(|p| body.rest_offset(p).as_dvec3()),
@@ -227,6 +247,15 @@ impl Model {
 
     pub fn weight(&self, marker: usize) -> f64 {
         self.markers[marker].weight
+    }
+
+    pub fn marker_part(&self, marker: usize) -> Part {
+        self.markers[marker].part
+    }
+
+    /// The part a variable turns or moves (with every part below it).
+    pub fn var_part(&self, var: usize) -> Part {
+        self.var_parts[var]
     }
 
     /// A variable that can move: the root's, and joint axes whose range is not a single value.
@@ -285,28 +314,37 @@ impl Model {
         frames.origin[m.part.index()] + frames.rotation[m.part.index()] * m.local
     }
 
-    /// The variables that move `marker` (its part's chain) and, in `columns`, the derivative of
-    /// its world position `at` with respect to each.
-    pub fn derivatives(
-        &self,
-        frames: &Frames,
-        marker: usize,
-        at: DVec3,
-        columns: &mut [DVec3; DEPTH],
-    ) -> &[usize] {
-        let vars = &self.part_chains[self.markers[marker].part.index()];
-        for (column, &var) in columns.iter_mut().zip(vars) {
+    /// The point the twists are taken about: the base's joint.
+    pub fn centre(&self, frames: &Frames) -> DVec3 {
+        frames.origin[Part::Base.index()]
+    }
+
+    /// Every solved variable's twist (zero for the others).
+    pub fn twists(&self, frames: &Frames) -> [Twist; VARS] {
+        let centre = self.centre(frames);
+        let mut twists = [Twist::default(); VARS];
+        for &var in &self.order {
             let part = self.var_parts[var].index();
-            let lever = at - frames.origin[part];
-            *column = if var < ROOT_ROTATION {
-                frames.axes[part][var]
-            } else if var < 6 {
-                frames.axes[part][var - ROOT_ROTATION].cross(lever)
+            twists[var] = if var < ROOT_ROTATION {
+                Twist {
+                    angular: DVec3::ZERO,
+                    linear: frames.axes[part][var],
+                }
             } else {
-                frames.axes[part][(var - 6) % 3].cross(lever) * DEGREE
+                // A turn about `axis` through the joint at `o` moves `p` by axis × (p − (o − centre)).
+                let (axis, scale) = if var < 6 {
+                    (frames.axes[part][var - ROOT_ROTATION], 1.0)
+                } else {
+                    (frames.axes[part][(var - 6) % 3], DEGREE)
+                };
+                let pivot = frames.origin[part] - centre;
+                Twist {
+                    angular: axis * scale,
+                    linear: pivot.cross(axis) * scale,
+                }
             };
         }
-        vars
+        twists
     }
 
     /// `state` moved by `step` (a full variable vector), every joint angle kept inside its
@@ -380,11 +418,11 @@ mod tests {
         let (_, model) = setup();
         let state = some_state();
         let frames = model.forward(&state);
+        let twists = model.twists(&frames);
+        let mut moved_by = vec![0; model.marker_count()];
         for marker in 0..model.marker_count() {
             let at = model.marker_position(&frames, marker);
-            let mut columns = [DVec3::ZERO; DEPTH];
-            let vars = model.derivatives(&frames, marker, at, &mut columns);
-            for (&var, &analytic) in vars.iter().zip(&columns) {
+            for &var in model.order() {
                 let h = if var < 6 { 1e-6 } else { 1e-4 };
                 let mut step = [0.0; VARS];
                 step[var] = h;
@@ -394,12 +432,21 @@ mod tests {
                 let minus =
                     model.marker_position(&model.forward(&model.stepped(&state, &step)), marker);
                 let numeric = (plus - minus) / (2.0 * h);
+                // Only the variables of the marker's chain move it.
+                let below = std::iter::successors(Some(model.marker_part(marker)), |p| p.parent())
+                    .any(|p| p == model.var_part(var));
+                let analytic = if below {
+                    twists[var].at(at - model.centre(&frames))
+                } else {
+                    DVec3::ZERO
+                };
                 assert!(
                     analytic.distance(numeric) < 1e-6 * (1.0 + numeric.length()),
                     "marker {marker} var {var}: {analytic} vs {numeric}"
                 );
+                moved_by[marker] += usize::from(below);
             }
-            assert!(vars.len() >= 6, "marker {marker}: {vars:?}");
+            assert!(moved_by[marker] >= 6, "marker {marker}: {moved_by:?}");
         }
     }
 

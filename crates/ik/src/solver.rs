@@ -9,8 +9,9 @@
 //! on the abdomen, a wrist with no marker on the hand. It is small enough that a joint the
 //! markers do see moves by hundredths of a degree for it.
 
-use crate::model::{Model, State, DEPTH, VARS};
-use glam::{DVec3, Vec3};
+use crate::model::{Model, State, Twist, DEPTH, VARS};
+use body::{Part, PART_COUNT};
+use glam::{DMat3, DVec3, Vec3};
 
 #[derive(Clone, Copy, Debug)]
 pub struct Settings {
@@ -85,7 +86,67 @@ fn cost(model: &Model, state: &State, measured: &[Vec3], prior_weight: f64) -> f
             .sum::<f64>()
 }
 
-/// The cost at `state` and, in `out`, its normal equations.
+/// What the normal equations need of the markers of one part's subtree, which every variable
+/// above moves alike: with `p` a marker's place from [`Model::centre`], `r` its
+/// residual and `w` its weight, Σw, Σw p, Σw p pᵀ, Σw r and Σw p × r. The point masses of the
+/// composite rigid body algorithm, so that a Hessian entry costs the same for one marker as for
+/// ten.
+#[derive(Clone, Copy)]
+struct Moments {
+    weight: f64,
+    first: DVec3,
+    second: DMat3,
+    residual: DVec3,
+    torque: DVec3,
+}
+
+impl Moments {
+    // Not derived: glam's default matrix is the identity.
+    const ZERO: Moments = Moments {
+        weight: 0.0,
+        first: DVec3::ZERO,
+        second: DMat3::ZERO,
+        residual: DVec3::ZERO,
+        torque: DVec3::ZERO,
+    };
+
+    fn add(&mut self, w: f64, p: DVec3, r: DVec3) {
+        self.weight += w;
+        self.first += w * p;
+        self.second += DMat3::from_cols(p * p.x, p * p.y, p * p.z) * w;
+        self.residual += w * r;
+        self.torque += w * p.cross(r);
+    }
+
+    fn merge(&mut self, other: &Moments) {
+        self.weight += other.weight;
+        self.first += other.first;
+        self.second += other.second;
+        self.residual += other.residual;
+        self.torque += other.torque;
+    }
+
+    /// `u` with Σw (t·J)(s·J) = u · s for every twist `s`: Σw (v + ω × p)·(v' + ω' × p).
+    fn times(&self, t: &Twist) -> Twist {
+        let trace = self.second.x_axis.x + self.second.y_axis.y + self.second.z_axis.z;
+        Twist {
+            angular: self.first.cross(t.linear) + trace * t.angular - self.second * t.angular,
+            linear: self.weight * t.linear + t.angular.cross(self.first),
+        }
+    }
+
+    /// Σw (v + ω × p)·r.
+    fn gradient(&self, t: &Twist) -> f64 {
+        t.linear.dot(self.residual) + t.angular.dot(self.torque)
+    }
+}
+
+fn dot(a: &Twist, b: &Twist) -> f64 {
+    a.angular.dot(b.angular) + a.linear.dot(b.linear)
+}
+
+/// The cost at `state` and, in `out`, its normal equations: each entry from the moments of the
+/// markers below the deeper of its two variables.
 fn linearise(
     model: &Model,
     state: &State,
@@ -93,17 +154,10 @@ fn linearise(
     prior_weight: f64,
     out: &mut Normal,
 ) -> f64 {
-    out.hessian = [[0.0; DEPTH]; VARS];
-    out.gradient = [0.0; VARS];
-    for (k, q) in state.angles.iter().enumerate() {
-        if model.is_free(6 + k) {
-            out.gradient[6 + k] = prior_weight * q;
-            out.hessian[6 + k][0] = prior_weight;
-        }
-    }
     let frames = model.forward(state);
+    let centre = model.centre(&frames);
+    let mut moments = [Moments::ZERO; PART_COUNT];
     let mut total = prior(model, state, prior_weight);
-    let mut columns = [DVec3::ZERO; DEPTH];
     for (i, x) in measured.iter().enumerate() {
         if !x.is_finite() {
             continue;
@@ -112,15 +166,28 @@ fn linearise(
         let at = model.marker_position(&frames, i);
         let residual = at - x.as_dvec3();
         total += w * residual.length_squared();
-        let vars = model.derivatives(&frames, i, at, &mut columns);
-        let columns = &columns[..vars.len()];
-        for (a, (&var, column)) in vars.iter().zip(columns).enumerate() {
-            out.gradient[var] += w * column.dot(residual);
-            // The variables after `var` in the marker's chain are `var`'s own chain.
-            for (h, other) in out.hessian[var].iter_mut().zip(&columns[a..]) {
-                *h += w * column.dot(*other);
-            }
+        moments[model.marker_part(i).index()].add(w, at - centre, residual);
+    }
+    for part in Part::TOP_DOWN.iter().rev() {
+        if let Some(parent) = part.parent() {
+            let below = moments[part.index()];
+            moments[parent.index()].merge(&below);
         }
+    }
+    let twists = model.twists(&frames);
+    for &v in model.order() {
+        let subtree = &moments[model.var_part(v).index()];
+        let (prior, angle) = if v >= 6 {
+            (prior_weight, state.angles[v - 6])
+        } else {
+            (0.0, 0.0)
+        };
+        out.gradient[v] = subtree.gradient(&twists[v]) + prior * angle;
+        let u = subtree.times(&twists[v]);
+        for (h, &other) in out.hessian[v].iter_mut().zip(model.chain(v)) {
+            *h = dot(&u, &twists[other]);
+        }
+        out.hessian[v][0] += prior;
     }
     total
 }
@@ -302,21 +369,77 @@ mod tests {
         out
     }
 
-    #[test]
-    fn the_tree_factorisation_solves_the_normal_equations() {
+    /// gait2354 on a 1.75 m person, standing turned a little, and every marker 1 cm off along a
+    /// different direction.
+    fn problem() -> (Model, State, Vec<Vec3>) {
         let profile = Profile::from_stature(1.75, "t").expect("profile");
         let body = Body::new(profile.size.clone());
         let set = markers::MarkerSet::named_or_file("gait2354").expect("set");
         let model = Model::new(&body, &profile.limits, &set.place(&body));
-        let state = State::default();
+        let mut state = State {
+            translation: DVec3::new(0.4, 0.0, -1.0),
+            root: glam::DQuat::from_rotation_y(0.7),
+            ..State::default()
+        };
+        state.angles[3 * body::Joint::LKnee.index()] = 40.0;
         let frames = model.forward(&state);
-        // Every marker 1 cm off along a different direction.
-        let measured: Vec<Vec3> = (0..model.marker_count())
+        let measured = (0..model.marker_count())
             .map(|i| {
                 let off = DVec3::new((i as f64).sin(), (i as f64).cos(), 0.5) * 0.01;
                 (model.marker_position(&frames, i) + off).as_vec3()
             })
             .collect();
+        (model, state, measured)
+    }
+
+    #[test]
+    fn the_moments_give_the_jacobians_normal_equations() {
+        let (model, state, measured) = problem();
+        let mut normal = Normal::zero();
+        linearise(&model, &state, &measured, 0.0, &mut normal);
+        let frames = model.forward(&state);
+        let twists = model.twists(&frames);
+        // JᵀWJ and JᵀW r marker by marker, every solved variable's column.
+        let mut hessian = vec![[0.0; VARS]; VARS];
+        let mut gradient = [0.0; VARS];
+        for (i, x) in measured.iter().enumerate() {
+            let at = model.marker_position(&frames, i);
+            let residual = at - x.as_dvec3();
+            let chain: Vec<Part> =
+                std::iter::successors(Some(model.marker_part(i)), |p| p.parent()).collect();
+            let column = |v: usize| {
+                if chain.contains(&model.var_part(v)) {
+                    twists[v].at(at - model.centre(&frames))
+                } else {
+                    DVec3::ZERO
+                }
+            };
+            for &a in model.order() {
+                gradient[a] += model.weight(i) * column(a).dot(residual);
+                for &b in model.order() {
+                    hessian[a][b] += model.weight(i) * column(a).dot(column(b));
+                }
+            }
+        }
+        let largest = hessian
+            .iter()
+            .flatten()
+            .fold(0.0, |m: f64, h| m.max(h.abs()));
+        for &v in model.order() {
+            assert!((normal.gradient[v] - gradient[v]).abs() < 1e-12 * largest.max(1.0));
+            for (d, &other) in model.chain(v).iter().enumerate() {
+                let (ours, direct) = (normal.hessian[v][d], hessian[v][other]);
+                assert!(
+                    (ours - direct).abs() < 1e-12 * largest,
+                    "{v}, {other}: {ours} vs {direct}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn the_tree_factorisation_solves_the_normal_equations() {
+        let (model, state, measured) = problem();
         let mut normal = Normal::zero();
         linearise(&model, &state, &measured, 1e-7, &mut normal);
         let original = normal.clone();
