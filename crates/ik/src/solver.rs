@@ -26,7 +26,7 @@ impl Default for Settings {
     fn default() -> Self {
         Settings {
             max_iterations: 200,
-            relative_tolerance: 1e-6,
+            relative_tolerance: 1e-5,
             prior_weight: 1e-7,
         }
     }
