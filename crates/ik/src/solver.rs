@@ -287,6 +287,34 @@ impl<'a> Solver<'a> {
         tree_solve(model, &mut damped.hessian, &mut damped.gradient).then_some(damped.gradient)
     }
 
+    /// [`Solver::step`], solved again if it would push a variable that sits on a bound through
+    /// it: that one is held too (the gradient alone misses the ones their neighbours push).
+    fn step_within_bounds(
+        &mut self,
+        state: &State,
+        held: &mut [bool; VARS],
+        lambda: f64,
+        scale: f64,
+    ) -> Option<[f64; VARS]> {
+        let model = self.model;
+        let step = self.step(held, lambda, scale)?;
+        let mut pushed = false;
+        for &v in model.order().iter().filter(|&&v| v >= 6) {
+            let angle = state.angles[v - 6];
+            let through = (angle <= model.lower[v] && step[v] < 0.0)
+                || (angle >= model.upper[v] && step[v] > 0.0);
+            if through && !held[v] {
+                held[v] = true;
+                pushed = true;
+            }
+        }
+        if pushed {
+            self.step(held, lambda, scale)
+        } else {
+            Some(step)
+        }
+    }
+
     /// Improves `state` (the warm start: the previous frame's solution) towards the markers
     /// `measured` (in set order, NaN where missing).
     pub fn solve(&mut self, state: &mut State, measured: &[Vec3]) -> Outcome {
@@ -312,7 +340,7 @@ impl<'a> Solver<'a> {
                 .max(1e-300);
             let mut accepted = None;
             for _ in 0..12 {
-                if let Some(step) = self.step(&held, lambda, scale) {
+                if let Some(step) = self.step_within_bounds(state, &mut held, lambda, scale) {
                     let trial = model.stepped(state, &step);
                     let trial_cost = cost(model, &trial, measured, prior_weight);
                     if trial_cost < current && trial.is_finite() {
