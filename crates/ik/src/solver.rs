@@ -200,13 +200,14 @@ fn tree_solve(model: &Model, a: &mut [[f64; DEPTH]; VARS], b: &mut [f64; VARS]) 
     for &k in model.order().iter().rev() {
         let chain = model.chain(k);
         let pivot = a[k][0];
-        if pivot <= 0.0 || !pivot.is_finite() {
+        if !(pivot > 0.0 && pivot < f64::INFINITY) {
             return false;
         }
         let diagonal = pivot.sqrt();
         a[k][0] = diagonal;
+        let inverse = 1.0 / diagonal;
         for value in &mut a[k][1..chain.len()] {
-            *value /= diagonal;
+            *value *= inverse;
         }
         let row = a[k];
         for (d, &ancestor) in chain.iter().enumerate().skip(1) {
