@@ -5,7 +5,7 @@
 //! construction; each triangle is wound so it faces the field's outside. Weights come from the
 //! same per-part distances, normals from the welded triangles.
 
-use body::{Body, Part, PART_COUNT};
+use body::{Body, Part};
 use glam::Vec3;
 
 use crate::mesh::{bind_pose, SkinnedMesh};
@@ -35,7 +35,7 @@ pub fn skin_mesh(body: &Body) -> SkinnedMesh {
         .iter()
         .map(|&part| PartField::sample(&grid, &pieces, part, 2.0 * grid.step + reach(body, part)))
         .collect();
-    let values = grid.blend(body, &fields);
+    let (values, nearest) = grid.blend(body, &fields);
     let mut contour = Contour::new(&grid, &values);
     contour.run();
     let Contour {
@@ -45,9 +45,10 @@ pub fn skin_mesh(body: &Body) -> SkinnedMesh {
         ..
     } = contour;
     let normals = smooth_normals(&positions, &indices);
+    let relatives = Relatives::of(body);
     let (joints, weights) = crossings
         .iter()
-        .map(|crossing| weights_at(body, &fields, crossing))
+        .map(|crossing| weights_at(&grid, &fields, &nearest, &relatives, crossing))
         .unzip();
     SkinnedMesh {
         positions: positions.iter().map(|p| p.to_array()).collect(),
@@ -107,13 +108,17 @@ impl Grid {
     /// The blended field: across each joint, the smooth minimum of the two parts' distances;
     /// elsewhere the plain minimum, so parts that only touch (an arm beside the hip) stay apart.
     /// Outside a part's span its distance is [`FAR`], so the smooth minimum differs from the
-    /// plain one only where both parts were sampled.
-    fn blend(&self, body: &Body, fields: &[PartField]) -> Vec<f32> {
+    /// plain one only where both parts were sampled. Also the part nearest each point.
+    fn blend(&self, body: &Body, fields: &[PartField]) -> (Vec<f32>, Vec<Part>) {
         let mut values = vec![FAR; self.dims.iter().product()];
-        for field in fields {
+        let mut nearest = vec![Part::Base; values.len()];
+        for (field, part) in fields.iter().zip(Part::ALL) {
             field.for_each(field.span, |at, d| {
-                let slot = &mut values[self.index(at)];
-                *slot = slot.min(d);
+                let i = self.index(at);
+                if d < values[i] {
+                    values[i] = d;
+                    nearest[i] = part;
+                }
             });
         }
         for child in Part::ALL {
@@ -131,7 +136,7 @@ impl Grid {
                 *slot = slot.min(smooth_min(a.get(at), d, k));
             });
         }
-        values
+        (values, nearest)
     }
 }
 
@@ -253,10 +258,10 @@ struct Contour<'a> {
     indices: Vec<u32>,
 }
 
-/// The six tetrahedra of a cube, as corner bit masks (x = 1, y = 2, z = 4): each walks from
-/// corner 0 to corner 7 along one ordering of the axes.
 const NO_VERTEX: u32 = u32::MAX;
 
+/// The six tetrahedra of a cube, as corner bit masks (x = 1, y = 2, z = 4): each walks from
+/// corner 0 to corner 7 along one ordering of the axes.
 const TETRAHEDRA: [[u8; 4]; 6] = [
     [0, 1, 3, 7],
     [0, 1, 5, 7],
@@ -274,6 +279,54 @@ fn offset(corner: u8) -> [usize; 3] {
     ]
 }
 
+/// The surface in one tetrahedron with a given set of corners inside: a triangle or a quad,
+/// its corners on the edges (inside cube corner, outside cube corner) in order around it, and
+/// whether that order must be reversed to face outside. The same for every cube, so it is
+/// worked out once per tetrahedron and inside mask.
+#[derive(Clone, Copy, Default)]
+struct TetCase {
+    edges: [(u8, u8); 4],
+    len: u8,
+    flip: bool,
+}
+
+impl TetCase {
+    /// `mask` bit k: corner `tet[k]` is inside.
+    fn new(tet: [u8; 4], mask: usize) -> TetCase {
+        let corners = |inside: usize| -> Vec<u8> {
+            (0..4)
+                .filter(|k| (mask >> k) & 1 == inside)
+                .map(|k| tet[k])
+                .collect()
+        };
+        let (inside, outside) = (corners(1), corners(0));
+        // Polygon corners as (inside corner, outside corner) edges, in order around it.
+        let edges: &[(usize, usize)] = match inside.len() {
+            1 => &[(0, 0), (0, 1), (0, 2)],
+            3 => &[(0, 0), (1, 0), (2, 0)],
+            2 => &[(0, 0), (0, 1), (1, 1), (1, 0)],
+            _ => return TetCase::default(),
+        };
+        let position = |c: u8| Vec3::from(offset(c).map(|o| o as f32));
+        let centre = |set: &[u8]| set.iter().map(|&c| position(c)).sum::<Vec3>() / set.len() as f32;
+        // Which way is out: from the inside corners' centre toward the outside corners'.
+        let outward = centre(&outside) - centre(&inside);
+        // The winding from the edges' midpoints: the crossing points move along the same edges
+        // and never make the polygon degenerate, so they wind the same way.
+        let midpoint = |(i, o): (usize, usize)| (position(inside[i]) + position(outside[o])) * 0.5;
+        let [m0, m1, m2] = [0, 1, 2].map(|k| midpoint(edges[k]));
+        let mut case = TetCase {
+            len: edges.len() as u8,
+            flip: (m1 - m0).cross(m2 - m0).dot(outward) < 0.0,
+            ..TetCase::default()
+        };
+        for (slot, &(i, o)) in edges.iter().enumerate() {
+            case.edges[slot] = (inside[i], outside[o]);
+        }
+        case
+    }
+}
+
 impl<'a> Contour<'a> {
     fn new(grid: &'a Grid, values: &'a [f32]) -> Contour<'a> {
         Contour {
@@ -286,44 +339,50 @@ impl<'a> Contour<'a> {
         }
     }
 
-    fn value(&self, at: [usize; 3]) -> f32 {
-        self.values[self.grid.index(at)]
-    }
-
     fn run(&mut self) {
+        let cases: [[TetCase; 16]; 6] =
+            std::array::from_fn(|t| std::array::from_fn(|mask| TetCase::new(TETRAHEDRA[t], mask)));
         let [nx, ny, nz] = self.grid.dims;
+        let corner_step: [usize; 8] = std::array::from_fn(|c| {
+            let [x, y, z] = offset(c as u8);
+            (z * ny + y) * nx + x
+        });
         for z in 0..nz - 1 {
             for y in 0..ny - 1 {
                 for x in 0..nx - 1 {
-                    let corners: [[usize; 3]; 8] = std::array::from_fn(|c| {
-                        let o = offset(c as u8);
-                        [x + o[0], y + o[1], z + o[2]]
+                    let base = (z * ny + y) * nx + x;
+                    let inside = (0..8).fold(0usize, |bits, c| {
+                        bits | (usize::from(self.values[base + corner_step[c]] < 0.0) << c)
                     });
-                    let values = corners.map(|c| self.value(c));
-                    let inside = values.iter().filter(|v| **v < 0.0).count();
-                    if inside == 0 || inside == 8 {
+                    if inside == 0 || inside == 0xff {
                         continue;
                     }
-                    for tet in TETRAHEDRA {
-                        self.tetrahedron(tet.map(|c| (corners[c as usize], values[c as usize])));
+                    for (t, tet) in TETRAHEDRA.iter().enumerate() {
+                        let mask = (0..4).fold(0, |bits, k| bits | ((inside >> tet[k]) & 1) << k);
+                        self.polygon([x, y, z], &cases[t][mask]);
                     }
                 }
             }
         }
     }
 
-    /// The vertex where the field crosses zero on the edge between two grid points.
-    fn vertex(&mut self, (a, va): ([usize; 3], f32), (b, vb): ([usize; 3], f32)) -> u32 {
-        let ((a, va), (b, vb)) = if self.grid.index(a) < self.grid.index(b) {
-            ((a, va), (b, vb))
-        } else {
-            ((b, vb), (a, va))
+    /// The vertex where the field crosses zero on the edge between two corners of the cube at
+    /// `cell` (an inside corner and an outside one).
+    fn vertex(&mut self, cell: [usize; 3], corners: (u8, u8)) -> u32 {
+        let at = |c: u8| {
+            let o = offset(c);
+            [cell[0] + o[0], cell[1] + o[1], cell[2] + o[2]]
         };
-        let direction = (0..3).fold(0, |bits, i| bits | ((b[i] - a[i]) << i));
+        let (a, b) = (at(corners.0.min(corners.1)), at(corners.0.max(corners.1)));
+        let direction = (corners.0 ^ corners.1) as usize;
         let key = self.grid.index(a) * 8 + direction;
         if self.vertices[key] != NO_VERTEX {
             return self.vertices[key];
         }
+        let (va, vb) = (
+            self.values[self.grid.index(a)],
+            self.values[self.grid.index(b)],
+        );
         let t = (va / (va - vb)).clamp(EDGE_MARGIN, 1.0 - EDGE_MARGIN);
         let id = self.positions.len() as u32;
         self.positions
@@ -333,51 +392,24 @@ impl<'a> Contour<'a> {
         id
     }
 
-    fn tetrahedron(&mut self, corners: [([usize; 3], f32); 4]) {
-        let mut inside = [corners[0]; 4];
-        let mut outside = [corners[0]; 4];
-        let (mut n_in, mut n_out) = (0, 0);
-        for corner in corners {
-            if corner.1 < 0.0 {
-                inside[n_in] = corner;
-                n_in += 1;
-            } else {
-                outside[n_out] = corner;
-                n_out += 1;
-            }
+    fn polygon(&mut self, cell: [usize; 3], case: &TetCase) {
+        if case.len == 0 {
+            return;
         }
-        // Polygon corners as (inside corner, outside corner) edges, in order around it.
-        let edges: &[(usize, usize)] = match n_in {
-            1 => &[(0, 0), (0, 1), (0, 2)],
-            3 => &[(0, 0), (1, 0), (2, 0)],
-            2 => &[(0, 0), (0, 1), (1, 1), (1, 0)],
-            _ => return,
-        };
-        let position = |p: [usize; 3]| Vec3::new(p[0] as f32, p[1] as f32, p[2] as f32);
-        let centre = |set: &[([usize; 3], f32)]| {
-            set.iter().map(|(p, _)| position(*p)).sum::<Vec3>() / set.len() as f32
-        };
-        // Which way is out: from the inside corners' centre toward the outside corners'.
-        let outward = centre(&outside[..n_out]) - centre(&inside[..n_in]);
-        // The winding from the edges' midpoints: the crossing points move along the same edges
-        // and never make the polygon degenerate, so they wind the same way.
-        let midpoint =
-            |(i, o): (usize, usize)| (position(inside[i].0) + position(outside[o].0)) * 0.5;
-        let [m0, m1, m2] = [0, 1, 2].map(|k| midpoint(edges[k]));
-        let flip = (m1 - m0).cross(m2 - m0).dot(outward) < 0.0;
         let mut ids = [0u32; 4];
-        for (slot, &(i, o)) in edges.iter().enumerate() {
-            ids[slot] = self.vertex(inside[i], outside[o]);
+        let n = case.len as usize;
+        for (id, &edge) in ids.iter_mut().zip(&case.edges[..n]) {
+            *id = self.vertex(cell, edge);
         }
         let mut triangle = |a: u32, b: u32, c: u32| {
-            if flip {
+            if case.flip {
                 self.indices.extend([a, c, b]);
             } else {
                 self.indices.extend([a, b, c]);
             }
         };
         triangle(ids[0], ids[1], ids[2]);
-        if edges.len() == 4 {
+        if case.len == 4 {
             triangle(ids[0], ids[2], ids[3]);
         }
     }
@@ -398,40 +430,73 @@ fn smooth_normals(positions: &[Vec3], indices: &[u32]) -> Vec<[f32; 3]> {
         .collect()
 }
 
-/// A vertex's weights: full for the part whose surface is nearest, and for the parts it joins
-/// (its parent and children) as far as the joint's reach, fading with the difference in
-/// distance; the four largest, normalised.
-fn weights_at(body: &Body, fields: &[PartField], crossing: &Crossing) -> ([u16; 4], [f32; 4]) {
-    let distance: [f32; PART_COUNT] = std::array::from_fn(|i| {
-        let (a, b) = (fields[i].get(crossing.from), fields[i].get(crossing.to));
+/// Each part's relatives in the hierarchy (its parent and children, in [`Part::ALL`]'s order),
+/// with how far past their joint the skin follows both.
+struct Relatives(Vec<Vec<(Part, f32)>>);
+
+impl Relatives {
+    fn of(body: &Body) -> Relatives {
+        Relatives(
+            Part::ALL
+                .iter()
+                .map(|&part| {
+                    Part::ALL
+                        .into_iter()
+                        .filter_map(|other| {
+                            let joint = if other.parent() == Some(part) {
+                                other
+                            } else if part.parent() == Some(other) {
+                                part
+                            } else {
+                                return None;
+                            };
+                            Some((other, WEIGHT_REACH * joint_size(body.size(), joint)))
+                        })
+                        .collect()
+                })
+                .collect(),
+        )
+    }
+}
+
+/// A vertex's weights: full for the part whose surface is nearest (the nearer of the parts
+/// nearest the edge's two ends), and for the parts it joins (its parent and children) as far
+/// as the joint's reach, fading with the difference in distance; the four largest, normalised.
+fn weights_at(
+    grid: &Grid,
+    fields: &[PartField],
+    nearest: &[Part],
+    relatives: &Relatives,
+    crossing: &Crossing,
+) -> ([u16; 4], [f32; 4]) {
+    let distance = |part: Part| {
+        let field = &fields[part.index()];
+        let (a, b) = (field.get(crossing.from), field.get(crossing.to));
         a + (b - a) * crossing.t
-    });
-    let nearest = Part::ALL
+    };
+    let ends = [crossing.from, crossing.to].map(|at| nearest[grid.index(at)]);
+    let (d0, nearest) = ends
+        .map(|part| (distance(part), part))
         .into_iter()
-        .min_by(|a, b| distance[a.index()].total_cmp(&distance[b.index()]))
-        .unwrap_or(Part::Base);
-    let d0 = distance[nearest.index()];
-    let mut candidates: Vec<(f32, Part)> = vec![(1.0, nearest)];
-    for other in Part::ALL {
-        let joint = if other.parent() == Some(nearest) {
-            other
-        } else if nearest.parent() == Some(other) {
-            nearest
-        } else {
-            continue;
-        };
-        let reach = WEIGHT_REACH * joint_size(body.size(), joint);
-        let w = (1.0 - (distance[other.index()] - d0) / reach).max(0.0);
-        if w > 0.0 {
-            candidates.push((w * w, other));
+        .min_by(|a, b| a.0.total_cmp(&b.0))
+        .unwrap_or((FAR, Part::Base));
+    // The nearest part and at most four relatives (the chest: torso, head and both arms).
+    let mut candidates = [(1.0, nearest); 5];
+    let mut count = 1;
+    for &(other, reach) in &relatives.0[nearest.index()] {
+        let w = (1.0 - (distance(other) - d0) / reach).max(0.0);
+        if w > 0.0 && count < candidates.len() {
+            candidates[count] = (w * w, other);
+            count += 1;
         }
     }
+    let candidates = &mut candidates[..count];
     candidates.sort_by(|a, b| b.0.total_cmp(&a.0));
-    candidates.truncate(4);
-    let total: f32 = candidates.iter().map(|c| c.0).sum();
+    let kept = &candidates[..count.min(4)];
+    let total: f32 = kept.iter().map(|c| c.0).sum();
     let mut joints = [0u16; 4];
     let mut weights = [0f32; 4];
-    for (slot, (w, part)) in candidates.iter().enumerate() {
+    for (slot, (w, part)) in kept.iter().enumerate() {
         joints[slot] = part.index() as u16;
         weights[slot] = w / total;
     }
