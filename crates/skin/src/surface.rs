@@ -113,13 +113,16 @@ impl Grid {
         let mut values = vec![FAR; self.dims.iter().product()];
         let mut nearest = vec![Part::Base; values.len()];
         for (field, part) in fields.iter().zip(Part::ALL) {
-            field.for_each(field.span, |at, d| {
-                let i = self.index(at);
-                if d < values[i] {
-                    values[i] = d;
-                    nearest[i] = part;
+            for (start, row) in field.rows(field.span) {
+                let i = self.index(start);
+                let slots = values[i..i + row.len()].iter_mut();
+                for ((slot, near), &d) in slots.zip(&mut nearest[i..]).zip(row) {
+                    if d < *slot {
+                        *slot = d;
+                        *near = part;
+                    }
                 }
-            });
+            }
         }
         for child in Part::ALL {
             let Some(parent) = child.parent() else {
@@ -131,10 +134,13 @@ impl Grid {
                 let start = a.span[i].0.max(b.span[i].0);
                 (start, a.span[i].1.min(b.span[i].1).max(start))
             });
-            b.for_each(both, |at, d| {
-                let slot = &mut values[self.index(at)];
-                *slot = slot.min(smooth_min(a.get(at), d, k));
-            });
+            for ((start, row_a), (_, row_b)) in a.rows(both).zip(b.rows(both)) {
+                let i = self.index(start);
+                let slots = values[i..i + row_a.len()].iter_mut();
+                for ((slot, &da), &db) in slots.zip(row_a).zip(row_b) {
+                    *slot = slot.min(smooth_min(da, db, k));
+                }
+            }
         }
         (values, nearest)
     }
@@ -205,15 +211,16 @@ impl PartField {
         PartField { span, values }
     }
 
-    /// Calls `f` with every point of `span` (inside this field's own span) and its distance.
-    fn for_each(&self, span: [(usize, usize); 3], mut f: impl FnMut([usize; 3], f32)) {
-        for z in span[2].0..span[2].1 {
-            for y in span[1].0..span[1].1 {
-                for x in span[0].0..span[0].1 {
-                    f([x, y, z], self.values[self.local([x, y, z])]);
-                }
-            }
-        }
+    /// The rows (runs along x) of `span`, which lies inside this field's own span: each row's
+    /// first grid point and its distances.
+    fn rows(&self, span: [(usize, usize); 3]) -> impl Iterator<Item = ([usize; 3], &[f32])> {
+        let (x0, x1) = span[0];
+        (span[2].0..span[2].1)
+            .flat_map(move |z| (span[1].0..span[1].1).map(move |y| [x0, y, z]))
+            .map(move |start| {
+                let i = self.local(start);
+                (start, &self.values[i..i + (x1 - x0)])
+            })
     }
 
     fn local(&self, at: [usize; 3]) -> usize {
