@@ -33,19 +33,24 @@ pub(crate) struct Piece {
 }
 
 impl Solid {
-    /// Approximate signed distance from `p` (exact enough near the surface for contouring and
-    /// for comparing parts; negative inside).
-    pub fn distance(&self, p: Vec3) -> f32 {
+    /// Approximate signed distance (exact enough near the surface for contouring and for
+    /// comparing parts; negative inside) as a function of the point, with what does not depend
+    /// on the point worked out once: sampling calls it at every grid point near the solid.
+    pub fn distance(&self) -> Box<dyn Fn(Vec3) -> f32> {
         match *self {
             Solid::Ellipsoid { centre, radii } => {
-                let q = p - centre;
-                let k0 = (q / radii).length();
-                let k1 = (q / (radii * radii)).length();
-                if k1 < 1e-12 {
-                    -radii.min_element()
-                } else {
-                    k0 * (k0 - 1.0) / k1
-                }
+                let (inverse, inverse_squared) = (radii.recip(), (radii * radii).recip());
+                let smallest = radii.min_element();
+                Box::new(move |p| {
+                    let q = p - centre;
+                    let k0 = (q * inverse).length();
+                    let k1 = (q * inverse_squared).length();
+                    if k1 < 1e-12 {
+                        -smallest
+                    } else {
+                        k0 * (k0 - 1.0) / k1
+                    }
+                })
             }
             Solid::Limb {
                 a,
@@ -56,20 +61,21 @@ impl Solid {
                 depth,
                 aspect,
             } => {
-                let axis = b - a;
-                let length = axis.length();
-                let u = axis / length;
-                let q = p - a;
-                let along = q.dot(u);
-                let radial = q - u * along;
+                let length = (b - a).length();
+                let u = (b - a) / length;
                 // Thin the section along `depth` by measuring that component stretched.
-                let thick = radial.dot(depth);
-                let radial = radial + depth * (thick / aspect - thick);
-                let t = (along / length).clamp(0.0, 1.0);
-                let ease = t * t * (3.0 - 2.0 * t);
-                let swell = 16.0 * t * t * (1.0 - t) * (1.0 - t);
-                let radius = ra + (rb - ra) * ease + bulge * ra * swell;
-                (radial + u * (along - t * length)).length() - radius
+                let stretch = 1.0 / aspect - 1.0;
+                Box::new(move |p| {
+                    let q = p - a;
+                    let along = q.dot(u);
+                    let radial = q - u * along;
+                    let radial = radial + depth * (radial.dot(depth) * stretch);
+                    let t = (along / length).clamp(0.0, 1.0);
+                    let ease = t * t * (3.0 - 2.0 * t);
+                    let swell = 16.0 * t * t * (1.0 - t) * (1.0 - t);
+                    let radius = ra + (rb - ra) * ease + bulge * ra * swell;
+                    (radial + u * (along - t * length)).length() - radius
+                })
             }
         }
     }

@@ -183,7 +183,8 @@ struct PartField {
 }
 
 impl PartField {
-    /// Samples within `pad` of the part's pieces.
+    /// Samples within `pad` of the part's pieces: each piece within `pad` of itself, joined to
+    /// the others smoothly (beyond `pad` a piece is far outside and the others decide).
     fn sample(grid: &Grid, pieces: &[Piece], part: Part, pad: f32) -> PartField {
         let own: Vec<&Piece> = pieces.iter().filter(|p| p.part == part).collect();
         let bounds = own
@@ -193,22 +194,27 @@ impl PartField {
                 (lo.min(a), hi.max(b))
             });
         let span = grid.span(bounds, pad);
+        let mut field = PartField {
+            span,
+            values: vec![FAR; span.iter().map(|(a, b)| b - a).product()],
+        };
         let k = 2.0 * grid.step;
-        let mut values = Vec::with_capacity(span.iter().map(|(a, b)| b - a).product());
-        for z in span[2].0..span[2].1 {
-            for y in span[1].0..span[1].1 {
-                for x in span[0].0..span[0].1 {
-                    let p = grid.point([x, y, z]);
-                    let d = own
-                        .iter()
-                        .map(|piece| piece.solid.distance(p))
-                        .reduce(|a, b| smooth_min(a, b, k))
-                        .unwrap_or(FAR);
-                    values.push(d);
+        for piece in own {
+            let distance = piece.solid.distance();
+            let near = grid.span(piece.solid.bounds(), pad);
+            let (x0, x1) = near[0];
+            for z in near[2].0..near[2].1 {
+                for y in near[1].0..near[1].1 {
+                    let i = field.local([x0, y, z]);
+                    let start = grid.point([x0, y, z]);
+                    for (n, value) in field.values[i..i + (x1 - x0)].iter_mut().enumerate() {
+                        let d = distance(start + Vec3::X * (n as f32 * grid.step));
+                        *value = smooth_min(*value, d, k);
+                    }
                 }
             }
         }
-        PartField { span, values }
+        field
     }
 
     /// The rows (runs along x) of `span`, which lies inside this field's own span: each row's
