@@ -190,51 +190,105 @@ fn ik_refuses_bad_input_by_name() {
     assert!(!out.exists(), "nothing written");
 }
 
-/// `mannequin body from-markers`: a standing trial of a known person gives back their segments.
-#[test]
-fn from_markers_gives_back_a_known_persons_segments() {
-    let dir = tempfile::tempdir().expect("tempdir");
-    let still = dir.path().join("still.toml");
+/// The segment lengths of a profile's body, joint centre to joint centre (metres).
+fn segments(profile: &body::Profile) -> Vec<(&'static str, f32)> {
+    use body::Part;
+    let body = body::Body::new(profile.size.clone());
+    let length = |part| body.rest_offset(part).length();
+    let shoulder = body.rest_offset(Part::LUpperArm);
+    let hip = body.rest_offset(Part::LUpperLeg);
+    // The chest's and the torso's offsets lead from the base to the shoulders' level.
+    let trunk =
+        body.rest_offset(Part::Torso).y + body.rest_offset(Part::Chest).y + shoulder.y - hip.y;
+    vec![
+        ("thigh", length(Part::LLowerLeg)),
+        ("shank", length(Part::LFoot)),
+        ("upper arm", length(Part::LLowerArm)),
+        ("forearm", length(Part::LHand)),
+        ("shoulder width", 2.0 * shoulder.x),
+        ("hip to shoulder height", trunk),
+        (
+            "shoulder to crown",
+            body.rest_offset(Part::Head).y - shoulder.y
+                + body.end_site(Part::Head).map_or(0.0, |e| e.y),
+        ),
+    ]
+}
+
+/// A standing trial of `known` (its gait2354 virtual markers) through `body from-markers`: the
+/// fitted profile, and the marker RMS of the trial solved again with the fitted set.
+fn fit_from_markers(dir: &Path, known: &body::Profile, tag: &str) -> (body::Profile, f64) {
+    let still = dir.join("still.toml");
     std::fs::write(
         &still,
         "name = \"still\"\nrepeat = \"once\"\nframe_rate = 30\n\n[[key]]\ntime = 0.0\n\n[[key]]\ntime = 1.0\n",
     )
     .expect("write");
-    for stature in ["1.55", "1.95"] {
-        let known = mannequin(&["body", "from-stature", stature, "--name", "known"]);
-        assert!(known.status.success(), "{}", stderr_of(&known));
-        let profile = dir.path().join(format!("{stature}.toml"));
-        std::fs::write(&profile, &known.stdout).expect("write");
-        let trc = dir.path().join(format!("{stature}.trc"));
-        let made = mannequin(&[
-            "markers",
-            "--motion",
-            path(&still),
-            "--body",
-            path(&profile),
-            "--set",
-            "gait2354",
-            "--out",
-            path(&trc),
-        ]);
-        assert!(made.status.success(), "{}", stderr_of(&made));
-        let set_out = dir.path().join(format!("{stature}-set.toml"));
-        let fitted = mannequin(&[
-            "body",
-            "from-markers",
-            path(&trc),
-            "--set",
-            "gait2354",
-            "--name",
-            "fitted",
-            "--set-out",
-            path(&set_out),
-        ]);
-        assert!(fitted.status.success(), "{}", stderr_of(&fitted));
-        let fitted_path = dir.path().join(format!("{stature}-fitted.toml"));
-        std::fs::write(&fitted_path, &fitted.stdout).expect("write");
-        let a = body::Profile::load(&profile).expect("known");
-        let b = body::Profile::load(&fitted_path).expect("fitted");
+    let profile = dir.join(format!("{tag}.toml"));
+    std::fs::write(&profile, known.to_toml()).expect("write");
+    let trc = dir.join(format!("{tag}.trc"));
+    let made = mannequin(&[
+        "markers",
+        "--motion",
+        path(&still),
+        "--body",
+        path(&profile),
+        "--set",
+        "gait2354",
+        "--out",
+        path(&trc),
+    ]);
+    assert!(made.status.success(), "{}", stderr_of(&made));
+    let set_out = dir.join(format!("{tag}-set.toml"));
+    let fitted = mannequin(&[
+        "body",
+        "from-markers",
+        path(&trc),
+        "--set",
+        "gait2354",
+        "--name",
+        "fitted",
+        "--set-out",
+        path(&set_out),
+    ]);
+    assert!(fitted.status.success(), "{}", stderr_of(&fitted));
+    let fitted_path = dir.join(format!("{tag}-fitted.toml"));
+    std::fs::write(&fitted_path, &fitted.stdout).expect("write");
+    let out = dir.join(format!("{tag}.bvh"));
+    let report = dir.join(format!("{tag}.json"));
+    let solved = mannequin(&[
+        "ik",
+        path(&trc),
+        "--set",
+        path(&set_out),
+        "--body",
+        path(&fitted_path),
+        "--out",
+        path(&out),
+        "--report",
+        path(&report),
+    ]);
+    assert!(solved.status.success(), "{}", stderr_of(&solved));
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&report).expect("report")).expect("JSON");
+    let rms = json["summary"]["rms_m"].as_f64().expect("rms_m");
+    (body::Profile::load(&fitted_path).expect("fitted"), rms)
+}
+
+fn assert_same_segments(known: &body::Profile, fitted: &body::Profile, tag: &str) {
+    for ((name, x), (_, y)) in segments(known).into_iter().zip(segments(fitted)) {
+        assert!((x - y).abs() < 0.01, "{tag}: {name} {x} vs {y}");
+    }
+}
+
+/// `mannequin body from-markers`: a standing trial of a known person gives back their segments.
+#[test]
+fn from_markers_gives_back_a_known_persons_segments() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    for stature in [1.55, 1.95] {
+        let known = body::Profile::from_stature(stature, "known").expect("profile");
+        let tag = format!("{stature}");
+        let (fitted, rms) = fit_from_markers(dir.path(), &known, &tag);
         for measure in [
             body::Measure::UpLegHeight,
             body::Measure::LoLegHeight,
@@ -244,28 +298,46 @@ fn from_markers_gives_back_a_known_persons_segments() {
             body::Measure::TorsoWidth,
             body::Measure::HeadHeight,
         ] {
-            let (x, y) = (a.size.get(measure), b.size.get(measure));
+            let (x, y) = (known.size.get(measure), fitted.size.get(measure));
             assert!((x - y).abs() < 0.01, "{stature} m: {measure:?} {x} vs {y}");
         }
+        assert_same_segments(&known, &fitted, &tag);
         // The fitted set carries the trial: solving it again fits to a millimetre.
-        let out = dir.path().join(format!("{stature}.bvh"));
-        let report = dir.path().join(format!("{stature}.json"));
-        let solved = mannequin(&[
-            "ik",
-            path(&trc),
-            "--set",
-            path(&set_out),
-            "--body",
-            path(&fitted_path),
-            "--out",
-            path(&out),
-            "--report",
-            path(&report),
-        ]);
-        assert!(solved.status.success(), "{}", stderr_of(&solved));
-        let json: serde_json::Value =
-            serde_json::from_str(&std::fs::read_to_string(&report).expect("report")).expect("JSON");
-        let rms = json["summary"]["rms_m"].as_f64().expect("rms_m");
         assert!(rms < 1e-3, "{stature}: {rms}");
     }
+}
+
+/// A person whose proportions are not the table's (legs 8 % longer, arms 6 % shorter, shoulders
+/// 4 cm wider than a 1.75 m table person): the standing trial sizes each segment, so the
+/// fitted body has their segments, not the table's for their stature.
+#[test]
+fn from_markers_sizes_each_segment_of_a_person_off_the_table() {
+    use body::{Measure as M, Part};
+    let dir = tempfile::tempdir().expect("tempdir");
+    let mut known = body::Profile::from_stature(1.75, "known").expect("profile");
+    let table = segments(&known);
+    let body = body::Body::new(known.size.clone());
+    let size = &mut known.size;
+    // Each box lengthened or shortened by the share of its whole segment, joint to joint.
+    for (measure, segment, factor) in [
+        (M::UpLegHeight, Part::LLowerLeg, 1.08),
+        (M::LoLegHeight, Part::LFoot, 1.08),
+        (M::UpArmHeight, Part::LLowerArm, 0.94),
+        (M::LoArmHeight, Part::LHand, 0.94),
+    ] {
+        let length = body.rest_offset(segment).length();
+        size.set(measure, size.get(measure) + (factor - 1.0) * length)
+            .expect("set");
+    }
+    size.set(M::TorsoWidth, size.get(M::TorsoWidth) + 0.04)
+        .expect("set");
+    let (fitted, rms) = fit_from_markers(dir.path(), &known, "off-table");
+    assert_same_segments(&known, &fitted, "off the table");
+    // And they differ from the table's by more than the tolerance: the test could fail.
+    for ((name, x), (_, y)) in table.iter().zip(segments(&known)) {
+        if ["thigh", "shank", "upper arm", "shoulder width"].contains(name) {
+            assert!((x - y).abs() > 0.019, "{name}: {x} vs {y}");
+        }
+    }
+    assert!(rms < 1e-3, "{rms}");
 }

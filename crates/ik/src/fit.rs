@@ -1,18 +1,283 @@
-//! Fitting the model to a person from a standing (static) trial, OpenSim's scale step in its
-//! simplest form: the body's size comes from its stature (the highest head marker, or as
-//! given), and every marker of the set moves to where the trial has it on its part: the
-//! trial is solved, each marker's measured place is carried into its part's frame and
-//! averaged over the frames, and the solve repeats with the moved markers.
+//! Fitting the model to a person from a standing (static) trial, OpenSim's scale step:
+//!
+//! - **Size** ([`fit_size`]): the profile of the person's stature (the table's proportions) is
+//!   the start; then every segment the markers span is sized to the trial. A [`Span`] is the
+//!   distance between two groups of markers (a joint's two epicondyle markers stand for the
+//!   joint, as in OpenSim's marker pairs): the trial is solved with the set as it is, and each
+//!   measure moves until the set's markers on the solved body span what the trial's do.
+//! - **Markers** ([`fit_markers`]): every marker of the set moves to where the trial has it on
+//!   its part: the trial is solved, each marker's measured place is carried into its part's
+//!   frame and averaged over the frames, and the solve repeats with the moved markers.
 
 use crate::model::Model;
 use crate::trial::{solve_trial, IkError};
-use body::{Body, JointLimits};
+use body::{Axis, Body, BodySize, Joint, JointLimits, Measure, Profile, Range};
 use glam::Vec3;
 use markers::{MarkerSet, Markers};
 
 /// Rounds of solving and moving the markers.
 const ROUNDS: usize = 3;
+/// Rounds of solving and resizing: each leaves a few percent of the error before it.
+const SIZE_ROUNDS: usize = 6;
 
+#[derive(Debug, thiserror::Error)]
+pub enum FitError {
+    #[error(transparent)]
+    Ik(#[from] IkError),
+    #[error("the standing trial sizes the body out of proportion: {0}")]
+    Implausible(String),
+}
+
+/// A distance the markers of a standing person decide, and the measure it sizes.
+struct Span {
+    measure: Measure,
+    from: &'static [&'static str],
+    to: &'static [&'static str],
+    /// How the measure follows the span: by its difference (a length along the span) or in
+    /// proportion (a width the span crosses).
+    follow: Follow,
+}
+
+#[derive(Clone, Copy, PartialEq)]
+enum Follow {
+    Difference,
+    Ratio,
+}
+
+use Follow::{Difference, Ratio};
+
+/// The spans of the gait2354 names (and any set using them): each side's pair counts once
+/// toward the same measure. The head, the chest's height and the arms come from markers a
+/// static trial shows in any standing posture (arms down or out).
+const SPANS: [Span; 17] = [
+    span(Measure::BaseWidth, &["R.ASIS"], &["L.ASIS"], Ratio),
+    span(
+        Measure::TorsoWidth,
+        &["R.Acromium"],
+        &["L.Acromium"],
+        Difference,
+    ),
+    span(
+        Measure::UpLegHeight,
+        &["R.ASIS"],
+        &["R.Knee.Lat", "R.Knee.Med"],
+        Difference,
+    ),
+    span(
+        Measure::UpLegHeight,
+        &["L.ASIS"],
+        &["L.Knee.Lat", "L.Knee.Med"],
+        Difference,
+    ),
+    span(
+        Measure::LoLegHeight,
+        &["R.Knee.Lat", "R.Knee.Med"],
+        &["R.Ankle.Lat", "R.Ankle.Med"],
+        Difference,
+    ),
+    span(
+        Measure::LoLegHeight,
+        &["L.Knee.Lat", "L.Knee.Med"],
+        &["L.Ankle.Lat", "L.Ankle.Med"],
+        Difference,
+    ),
+    span(Measure::Foot, &["R.Heel"], &["R.Toe.Tip"], Ratio),
+    span(Measure::Foot, &["L.Heel"], &["L.Toe.Tip"], Ratio),
+    span(
+        Measure::TorsoHeight,
+        &["R.ASIS", "L.ASIS", "V.Sacral"],
+        &["Sternum"],
+        Difference,
+    ),
+    span(Measure::HeadHeight, &["Sternum"], &["Top.Head"], Difference),
+    span(Measure::HeadWidth, &["R.Temple"], &["L.Temple"], Ratio),
+    span(
+        Measure::UpArmHeight,
+        &["R.Acromium"],
+        &["R.Elbow"],
+        Difference,
+    ),
+    span(
+        Measure::UpArmHeight,
+        &["L.Acromium"],
+        &["L.Elbow"],
+        Difference,
+    ),
+    span(
+        Measure::LoArmHeight,
+        &["R.Elbow"],
+        &["R.Wrist.Lat", "R.Wrist.Med"],
+        Difference,
+    ),
+    span(
+        Measure::LoArmHeight,
+        &["L.Elbow"],
+        &["L.Wrist.Lat", "L.Wrist.Med"],
+        Difference,
+    ),
+    span(Measure::UpLegWidth, &["R.Knee.Lat"], &["R.Knee.Med"], Ratio),
+    span(Measure::UpLegWidth, &["L.Knee.Lat"], &["L.Knee.Med"], Ratio),
+];
+
+const fn span(
+    measure: Measure,
+    from: &'static [&'static str],
+    to: &'static [&'static str],
+    follow: Follow,
+) -> Span {
+    Span {
+        measure,
+        from,
+        to,
+        follow,
+    }
+}
+
+/// The bony landmarks of the gait2354 names: a standing trial's pose is solved from them, the
+/// clusters on the thighs and shanks (whose places differ from lab to lab) barely counting.
+const LANDMARKS: [&str; 19] = [
+    "R.ASIS",
+    "L.ASIS",
+    "V.Sacral",
+    "R.Knee.Lat",
+    "R.Knee.Med",
+    "L.Knee.Lat",
+    "L.Knee.Med",
+    "R.Ankle.Lat",
+    "R.Ankle.Med",
+    "L.Ankle.Lat",
+    "L.Ankle.Med",
+    "R.Heel",
+    "L.Heel",
+    "R.Toe.Tip",
+    "L.Toe.Tip",
+    "R.Elbow",
+    "L.Elbow",
+    "R.Wrist.Lat",
+    "L.Wrist.Lat",
+];
+
+/// How a standing trial is solved, as OpenSim's marker placer does it (subject01_Setup_Scale):
+/// landmarks weigh 1000, every other marker 1, the trunk is held unbent forward or back (waist
+/// and chest flexion 0), so the markers on it are placed on an upright trunk, and the toes are
+/// held straight (a bent toe would shorten the heel-to-toe span the foot is sized from).
+fn standing_setup(set: &MarkerSet, limits: &JointLimits) -> (MarkerSet, JointLimits) {
+    let mut weighted = set.clone();
+    let landmarks = indices(set, &LANDMARKS).unwrap_or_default();
+    for (i, marker) in weighted.markers.iter_mut().enumerate() {
+        marker.weight = if landmarks.contains(&i) { 1000.0 } else { 1.0 };
+    }
+    let mut held = limits.clone();
+    for joint in [Joint::Waist, Joint::Chest, Joint::LToe, Joint::RToe] {
+        held.get_mut(joint).axes[Axis::X.index()] = Range::new(0.0, 0.0);
+    }
+    (weighted, held)
+}
+
+/// The profile sized to a standing trial: `start` (the stature's table) with every measure a
+/// [`Span`] of the set and the trial decides moved until the set's markers on the solved body
+/// span what the trial's do; the others keep `start`'s values.
+pub fn fit_size(start: &Profile, set: &MarkerSet, trial: &Markers) -> Result<Profile, FitError> {
+    let still = mean_frame(trial);
+    let measured = in_set_order(set, &still);
+    let spans: Vec<(&Span, Vec<usize>, Vec<usize>)> = SPANS
+        .iter()
+        .filter_map(|s| {
+            let (from, to) = (indices(set, s.from)?, indices(set, s.to)?);
+            let seen = from.iter().chain(&to).all(|&i| measured[i].is_finite());
+            seen.then_some((s, from, to))
+        })
+        .collect();
+    let (weighted, held) = standing_setup(set, &start.limits);
+    let mut size = start.size.clone();
+    for _ in 0..SIZE_ROUNDS {
+        let body = Body::new(size.clone());
+        let solution = solve_trial(&body, &held, &weighted, &still, |_| {})?;
+        let placed = set.place(&body);
+        let model = Model::new(&body, &held, &placed);
+        let frames = model.forward(&solution.states[0]);
+        let virtual_markers: Vec<Vec3> = (0..set.markers.len())
+            .map(|i| model.marker_position(&frames, i).as_vec3())
+            .collect();
+        size = resized(&size, &spans, &measured, &virtual_markers)?;
+    }
+    Ok(Profile {
+        size,
+        ..start.clone()
+    })
+}
+
+/// Each spanned measure moved by the mean over its spans of what the trial asks.
+fn resized(
+    size: &BodySize,
+    spans: &[(&Span, Vec<usize>, Vec<usize>)],
+    measured: &[Vec3],
+    model: &[Vec3],
+) -> Result<BodySize, FitError> {
+    let length = |points: &[Vec3], from: &[usize], to: &[usize]| {
+        centroid(points, from).distance(centroid(points, to))
+    };
+    let mut resized = size.clone();
+    for measure in Measure::ALL {
+        let asks: Vec<f32> = spans
+            .iter()
+            .filter(|(s, ..)| s.measure == measure)
+            .map(|(s, from, to)| {
+                let (want, have) = (length(measured, from, to), length(model, from, to));
+                match s.follow {
+                    Difference => size.get(measure) + want - have,
+                    Ratio => size.get(measure) * want / have,
+                }
+            })
+            .collect();
+        if !asks.is_empty() {
+            let value = asks.iter().sum::<f32>() / asks.len() as f32;
+            resized = resized
+                .with_value(measure, value)
+                .map_err(FitError::Implausible)?;
+        }
+    }
+    Ok(resized)
+}
+
+fn centroid(points: &[Vec3], of: &[usize]) -> Vec3 {
+    of.iter().map(|&i| points[i]).sum::<Vec3>() / of.len() as f32
+}
+
+/// The set's markers of these names (by name or alias), if it has them all.
+fn indices(set: &MarkerSet, names: &[&str]) -> Option<Vec<usize>> {
+    let names: Vec<String> = names.iter().map(|n| n.to_string()).collect();
+    set.match_names(&names).into_iter().collect()
+}
+
+/// The trial's markers in set order (NaN where the trial lacks one), from its one frame.
+fn in_set_order(set: &MarkerSet, still: &Markers) -> Vec<Vec3> {
+    let mut row = vec![Vec3::NAN; set.markers.len()];
+    for (p, m) in still.frame(0).iter().zip(set.match_names(&still.names)) {
+        if let Some(m) = m {
+            row[m] = *p;
+        }
+    }
+    row
+}
+
+/// A standing trial as one frame: each marker's mean over the frames it is seen in.
+fn mean_frame(trial: &Markers) -> Markers {
+    let positions = (0..trial.names.len())
+        .map(|i| {
+            let seen: Vec<Vec3> = (0..trial.frame_count())
+                .map(|f| trial.frame(f)[i])
+                .filter(|p| p.is_finite())
+                .collect();
+            if seen.is_empty() {
+                Vec3::NAN
+            } else {
+                seen.iter().sum::<Vec3>() / seen.len() as f32
+            }
+        })
+        .collect();
+    Markers::new(trial.names.clone(), trial.rate, vec![0.0], positions)
+}
 /// The set with its markers where this person's static trial has them.
 pub fn fit_markers(
     body: &Body,
@@ -23,9 +288,10 @@ pub fn fit_markers(
     let matched = set.match_names(&trial.names);
     let mut fitted = set.clone();
     for _ in 0..ROUNDS {
-        let solution = solve_trial(body, limits, &fitted, trial, |_| {})?;
+        let (weighted, held) = standing_setup(&fitted, limits);
+        let solution = solve_trial(body, &held, &weighted, trial, |_| {})?;
         let placed = fitted.place(body);
-        let model = Model::new(body, limits, &placed);
+        let model = Model::new(body, &held, &placed);
         let mut sums = vec![(Vec3::ZERO, 0usize); set.markers.len()];
         for (f, state) in solution.states.iter().enumerate() {
             let frames = model.part_frames(state);

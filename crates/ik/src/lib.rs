@@ -9,7 +9,7 @@ pub mod model;
 pub mod solver;
 pub mod trial;
 
-pub use fit::{fit_markers, stature_from};
+pub use fit::{fit_markers, fit_size, stature_from, FitError};
 pub use model::{Model, State, VARS};
 pub use solver::{Outcome, Settings, Solver};
 pub use trial::{solve_trial, FrameReport, IkError, Report, Solution, Status, Summary};

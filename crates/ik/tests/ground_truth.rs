@@ -279,7 +279,8 @@ fn opensim_walk_after_fitting_from_the_static_trial() {
     let set = MarkerSet::named_or_file("gait2354").expect("set");
     let standing = markers::read_file(&standing, None).expect("static");
     let stature = ik::stature_from(&set, &standing).expect("head markers");
-    let profile = Profile::from_stature(stature, "subject01").expect("profile");
+    let table = Profile::from_stature(stature, "subject01").expect("profile");
+    let profile = ik::fit_size(&table, &set, &standing).expect("size");
     let body = Body::new(profile.size.clone());
     let fitted = ik::fit_markers(&body, &profile.limits, &set, &standing).expect("fit");
     let walk = markers::read_file(&walk, None).expect("walk");
@@ -292,8 +293,77 @@ fn opensim_walk_after_fitting_from_the_static_trial() {
     );
     assert_eq!(summary.frames_failed, 0);
     // What we reach (OpenSim: about 21 mm and 80 mm); see docs/ik.md for why not better.
-    assert!(summary.rms_m < 0.030, "{}", summary.rms_m);
-    assert!(summary.max_m < 0.090, "{}", summary.max_m);
+    assert!(summary.rms_m < 0.022, "{}", summary.rms_m);
+    assert!(summary.max_m < 0.076, "{}", summary.max_m);
+    // Our hips and knees against OpenSim's own IK of the walk (its .mot, 0.4-1.6 s): the same
+    // curves (r > 0.99), within 6° RMS; the models' thigh and pelvis frames differ by a few
+    // degrees, which stays as an offset (docs/ik.md).
+    let Some(mot) = e2e::fixture("markers/subject01_walk1_ik.mot") else {
+        return;
+    };
+    let reference = read_mot(&std::fs::read_to_string(mot).expect("mot"));
+    for (column, part, sign) in [
+        ("hip_flexion_r", Part::RUpperLeg, -1.0),
+        ("hip_flexion_l", Part::LUpperLeg, -1.0),
+        ("knee_angle_r", Part::RLowerLeg, -1.0),
+        ("knee_angle_l", Part::LLowerLeg, -1.0),
+    ] {
+        let (times, theirs) = &reference[column];
+        let ours: Vec<f64> = times
+            .iter()
+            .map(|t| {
+                let f = ((t - walk.times[0]) * walk.rate).round() as usize;
+                sign * f64::from(solution.states[f].to_pose().angle(part, Axis::X))
+            })
+            .collect();
+        let (r, rms) = (correlation(&ours, theirs), rms_difference(&ours, theirs));
+        eprintln!("{column}: r {r:.3}, RMS difference {rms:.1}°");
+        assert!(r > 0.99, "{column}: r {r}");
+        assert!(rms < 6.0, "{column}: {rms}°");
+    }
+}
+
+/// An OpenSim .mot table: each column's times and values.
+fn read_mot(text: &str) -> std::collections::HashMap<String, (Vec<f64>, Vec<f64>)> {
+    let mut lines = text.lines().skip_while(|l| l.trim() != "endheader").skip(1);
+    let names: Vec<String> = lines
+        .next()
+        .expect("column names")
+        .split_whitespace()
+        .map(String::from)
+        .collect();
+    let rows: Vec<Vec<f64>> = lines
+        .filter(|l| !l.trim().is_empty())
+        .map(|l| {
+            l.split_whitespace()
+                .map(|v| v.parse().expect("number"))
+                .collect()
+        })
+        .collect();
+    let times: Vec<f64> = rows.iter().map(|r| r[0]).collect();
+    names
+        .iter()
+        .enumerate()
+        .map(|(c, n)| {
+            (
+                n.clone(),
+                (times.clone(), rows.iter().map(|r| r[c]).collect()),
+            )
+        })
+        .collect()
+}
+
+fn correlation(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len() as f64;
+    let (ma, mb) = (a.iter().sum::<f64>() / n, b.iter().sum::<f64>() / n);
+    let cov: f64 = a.iter().zip(b).map(|(x, y)| (x - ma) * (y - mb)).sum();
+    let va: f64 = a.iter().map(|x| (x - ma).powi(2)).sum();
+    let vb: f64 = b.iter().map(|y| (y - mb).powi(2)).sum();
+    cov / (va * vb).sqrt()
+}
+
+fn rms_difference(a: &[f64], b: &[f64]) -> f64 {
+    (a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum::<f64>() / a.len() as f64).sqrt()
 }
 
 #[test]

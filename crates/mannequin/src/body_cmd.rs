@@ -18,8 +18,9 @@ pub enum BodyCommand {
         name: String,
     },
     /// Fit a person from a standing trial (TRC or C3D): print a profile of their stature (the
-    /// highest head marker unless --stature says) and, with --set-out, write the marker set with
-    /// every marker where this person has it.
+    /// highest head marker unless --stature says) with every segment the set's markers span
+    /// sized to the trial, and, with --set-out, write the marker set with every marker where
+    /// this person has it.
     FromMarkers {
         trial: PathBuf,
         /// The marker set: built in (seed21, gait2354) or a TOML file.
@@ -102,7 +103,8 @@ pub fn run(command: BodyCommand) -> anyhow::Result<()> {
                     )
                 })?,
             };
-            let profile = Profile::from_stature(metres, &name)?;
+            let profile = ik::fit_size(&Profile::from_stature(metres, &name)?, &set, &standing)
+                .with_context(|| trial.display().to_string())?;
             let body = Body::new(profile.size.clone());
             let fitted = ik::fit_markers(&body, &profile.limits, &set, &standing)
                 .with_context(|| trial.display().to_string())?;
