@@ -11,9 +11,10 @@ use glam::Vec3;
 use crate::mesh::{bind_pose, SkinnedMesh};
 use crate::solid::{joint_size, pieces, Piece};
 
-/// Grid cells along the standing height: sets the triangle count (about 25 000 for the
-/// default body).
-const CELLS_PER_STATURE: f32 = 80.0;
+/// Grid cells along the standing height: sets the triangle count (about 14 000 for the
+/// default body). A software rasterizer's time grows with the triangles (80 cells, 28 000
+/// triangles, cost 2.4× the mannequin's pair; docs/BENCHMARKS.md).
+const CELLS_PER_STATURE: f32 = 56.0;
 /// Smooth blend across a joint, in units of the joint's size. The shoulders blend less, so
 /// the skin between arm and chest stays open when the arm hangs beside it.
 const JOINT_BLEND: f32 = 1.0;
