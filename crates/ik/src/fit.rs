@@ -231,7 +231,8 @@ fn resized(
             })
             .collect();
         if !asks.is_empty() {
-            let value = asks.iter().sum::<f32>() / asks.len() as f32;
+            // To 0.1 mm, as a person writes a measure (and as the stature's table does).
+            let value = (asks.iter().sum::<f32>() / asks.len() as f32 * 1e4).round() / 1e4;
             resized = resized
                 .with_value(measure, value)
                 .map_err(FitError::Implausible)?;
