@@ -189,8 +189,9 @@ fn walk_with_gait2354_recovers_the_legs_within_2_degrees() {
         Expected {
             within_2: &[LHip, RHip, LKnee, RKnee],
             ceiling: 5.0,
-            // gait2354 has no marker on the hands.
-            unseen: &[LWrist, RWrist],
+            // gait2354 has no marker on the hands or the toes (Toe.Tip is on the foot, as in
+            // OpenSim's model).
+            unseen: &[LWrist, RWrist, LToe, RToe],
         },
     );
 }
@@ -253,8 +254,8 @@ fn golf_swing_with_gait2354() {
         } else {
             5.0
         };
-        // gait2354 has no marker on the hands.
-        if ![LWrist, RWrist].contains(&joint) {
+        // gait2354 has no marker on the hands or the toes.
+        if ![LWrist, RWrist, LToe, RToe].contains(&joint) {
             assert!(
                 rms <= ceiling,
                 "golf: {} off by {rms:.2}° RMS",
@@ -292,35 +293,40 @@ fn opensim_walk_after_fitting_from_the_static_trial() {
         summary.max_m * 1e3
     );
     assert_eq!(summary.frames_failed, 0);
-    // What we reach over all 41 markers and 151 frames: 21.2 mm and 79.4 mm at R.Acromium
+    // What we reach over all 41 markers and 151 frames: 21.3 mm and 79.4 mm at R.Acromium
     // (OpenSim 4.6 on its 31 markers and frames 0.4-1.6 s: 21.9 mm and 84.9 mm); docs/ik.md
     // says why not better.
     assert!(summary.rms_m < 0.022, "{}", summary.rms_m);
     assert!(summary.max_m < 0.082, "{}", summary.max_m);
-    // Our hips and knees against OpenSim's own IK of the walk (its .mot, 0.4-1.6 s): the same
-    // curves (r > 0.99), within 6° RMS; the models' thigh and pelvis frames differ by a few
-    // degrees, which stays as an offset (docs/ik.md).
+    // Our hips, knees and ankles against OpenSim's own IK of the walk (its .mot, 0.4-1.6 s):
+    // the same curves (r > 0.99 for hips and knees, 0.95 for the ankles), within 6° RMS; the
+    // models' thigh, pelvis and foot frames differ by a few degrees, which stays as an offset
+    // (docs/ik.md).
     let Some(mot) = e2e::fixture("markers/subject01_walk1_ik.mot") else {
         return;
     };
     let reference = read_mot(&std::fs::read_to_string(mot).expect("mot"));
-    for (column, part, sign) in [
-        ("hip_flexion_r", Part::RUpperLeg, -1.0),
-        ("hip_flexion_l", Part::LUpperLeg, -1.0),
-        ("knee_angle_r", Part::RLowerLeg, -1.0),
-        ("knee_angle_l", Part::LLowerLeg, -1.0),
+    // Our flexions are negative x (hips, ankles) and positive x (knees); OpenSim's knee angle
+    // is negative in flexion.
+    for (column, part, min_r) in [
+        ("hip_flexion_r", Part::RUpperLeg, 0.99),
+        ("hip_flexion_l", Part::LUpperLeg, 0.99),
+        ("knee_angle_r", Part::RLowerLeg, 0.99),
+        ("knee_angle_l", Part::LLowerLeg, 0.99),
+        ("ankle_angle_r", Part::RFoot, 0.95),
+        ("ankle_angle_l", Part::LFoot, 0.95),
     ] {
         let (times, theirs) = &reference[column];
         let ours: Vec<f64> = times
             .iter()
             .map(|t| {
                 let f = ((t - walk.times[0]) * walk.rate).round() as usize;
-                sign * f64::from(solution.states[f].to_pose().angle(part, Axis::X))
+                -f64::from(solution.states[f].to_pose().angle(part, Axis::X))
             })
             .collect();
         let (r, rms) = (correlation(&ours, theirs), rms_difference(&ours, theirs));
         eprintln!("{column}: r {r:.3}, RMS difference {rms:.1}°");
-        assert!(r > 0.99, "{column}: r {r}");
+        assert!(r > min_r, "{column}: r {r}");
         assert!(rms < 6.0, "{column}: {rms}°");
     }
 }
