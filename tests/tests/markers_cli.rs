@@ -215,9 +215,14 @@ fn segments(profile: &body::Profile) -> Vec<(&'static str, f32)> {
     ]
 }
 
-/// A standing trial of `known` (its gait2354 virtual markers) through `body from-markers`: the
+/// A standing trial of `known` (the virtual markers of `set`) through `body from-markers`: the
 /// fitted profile, and the marker RMS of the trial solved again with the fitted set.
-fn fit_from_markers(dir: &Path, known: &body::Profile, tag: &str) -> (body::Profile, f64) {
+fn fit_from_markers(
+    dir: &Path,
+    known: &body::Profile,
+    set: &str,
+    tag: &str,
+) -> (body::Profile, f64) {
     let still = dir.join("still.toml");
     std::fs::write(
         &still,
@@ -234,7 +239,7 @@ fn fit_from_markers(dir: &Path, known: &body::Profile, tag: &str) -> (body::Prof
         "--body",
         path(&profile),
         "--set",
-        "gait2354",
+        set,
         "--out",
         path(&trc),
     ]);
@@ -245,7 +250,7 @@ fn fit_from_markers(dir: &Path, known: &body::Profile, tag: &str) -> (body::Prof
         "from-markers",
         path(&trc),
         "--set",
-        "gait2354",
+        set,
         "--name",
         "fitted",
         "--set-out",
@@ -288,7 +293,7 @@ fn from_markers_gives_back_a_known_persons_segments() {
     for stature in [1.55, 1.95] {
         let known = body::Profile::from_stature(stature, "known").expect("profile");
         let tag = format!("{stature}");
-        let (fitted, rms) = fit_from_markers(dir.path(), &known, &tag);
+        let (fitted, rms) = fit_from_markers(dir.path(), &known, "gait2354", &tag);
         for measure in [
             body::Measure::UpLegHeight,
             body::Measure::LoLegHeight,
@@ -309,7 +314,8 @@ fn from_markers_gives_back_a_known_persons_segments() {
 
 /// A person whose proportions are not the table's (legs 8 % longer, arms 6 % shorter, shoulders
 /// 4 cm wider than a 1.75 m table person): the standing trial sizes each segment, so the
-/// fitted body has their segments, not the table's for their stature.
+/// fitted body has their segments, not the table's for their stature; with a lab's set
+/// (gait2354) and with the seed's 21 markers.
 #[test]
 fn from_markers_sizes_each_segment_of_a_person_off_the_table() {
     use body::{Measure as M, Part};
@@ -331,13 +337,15 @@ fn from_markers_sizes_each_segment_of_a_person_off_the_table() {
     }
     size.set(M::TorsoWidth, size.get(M::TorsoWidth) + 0.04)
         .expect("set");
-    let (fitted, rms) = fit_from_markers(dir.path(), &known, "off-table");
-    assert_same_segments(&known, &fitted, "off the table");
+    for set in ["gait2354", "seed21"] {
+        let (fitted, rms) = fit_from_markers(dir.path(), &known, set, set);
+        assert_same_segments(&known, &fitted, set);
+        assert!(rms < 1e-3, "{set}: {rms}");
+    }
     // And they differ from the table's by more than the tolerance: the test could fail.
     for ((name, x), (_, y)) in table.iter().zip(segments(&known)) {
         if ["thigh", "shank", "upper arm", "shoulder width"].contains(name) {
             assert!((x - y).abs() > 0.019, "{name}: {x} vs {y}");
         }
     }
-    assert!(rms < 1e-3, "{rms}");
 }

@@ -14,6 +14,7 @@ use crate::trial::{solve_trial, IkError};
 use body::{Axis, Body, BodySize, Joint, JointLimits, Measure, Profile, Range};
 use glam::Vec3;
 use markers::{MarkerSet, Markers};
+use Measure as M;
 
 /// Rounds of solving and moving the markers.
 const ROUNDS: usize = 3;
@@ -46,77 +47,80 @@ enum Follow {
 
 use Follow::{Difference, Ratio};
 
-/// The spans of the gait2354 names (and any set using them): each side's pair counts once
-/// toward the same measure. The head, the chest's height and the arms come from markers a
-/// static trial shows in any standing posture (arms down or out).
-const SPANS: [Span; 17] = [
-    span(Measure::BaseWidth, &["R.ASIS"], &["L.ASIS"], Ratio),
+/// The spans of the built-in sets' names (and of any set using them); each side's span counts
+/// once toward the same measure. gait2354 after OpenSim's marker pairs (subject01_Setup_Scale),
+/// with the arms, the shoulders and the head added; seed21 from its joint markers.
+const SPANS: [Span; 30] = [
+    span(M::BaseWidth, &["R.ASIS"], &["L.ASIS"], Ratio),
+    span(M::TorsoWidth, &["R.Acromium"], &["L.Acromium"], Difference),
     span(
-        Measure::TorsoWidth,
-        &["R.Acromium"],
-        &["L.Acromium"],
-        Difference,
-    ),
-    span(
-        Measure::UpLegHeight,
+        M::UpLegHeight,
         &["R.ASIS"],
         &["R.Knee.Lat", "R.Knee.Med"],
         Difference,
     ),
     span(
-        Measure::UpLegHeight,
+        M::UpLegHeight,
         &["L.ASIS"],
         &["L.Knee.Lat", "L.Knee.Med"],
         Difference,
     ),
     span(
-        Measure::LoLegHeight,
+        M::LoLegHeight,
         &["R.Knee.Lat", "R.Knee.Med"],
         &["R.Ankle.Lat", "R.Ankle.Med"],
         Difference,
     ),
     span(
-        Measure::LoLegHeight,
+        M::LoLegHeight,
         &["L.Knee.Lat", "L.Knee.Med"],
         &["L.Ankle.Lat", "L.Ankle.Med"],
         Difference,
     ),
-    span(Measure::Foot, &["R.Heel"], &["R.Toe.Tip"], Ratio),
-    span(Measure::Foot, &["L.Heel"], &["L.Toe.Tip"], Ratio),
+    span(M::Foot, &["R.Heel"], &["R.Toe.Tip"], Ratio),
+    span(M::Foot, &["L.Heel"], &["L.Toe.Tip"], Ratio),
     span(
-        Measure::TorsoHeight,
+        M::TorsoHeight,
         &["R.ASIS", "L.ASIS", "V.Sacral"],
         &["Sternum"],
         Difference,
     ),
-    span(Measure::HeadHeight, &["Sternum"], &["Top.Head"], Difference),
-    span(Measure::HeadWidth, &["R.Temple"], &["L.Temple"], Ratio),
+    span(M::HeadHeight, &["Sternum"], &["Top.Head"], Difference),
+    span(M::HeadWidth, &["R.Temple"], &["L.Temple"], Ratio),
+    span(M::UpArmHeight, &["R.Acromium"], &["R.Elbow"], Difference),
+    span(M::UpArmHeight, &["L.Acromium"], &["L.Elbow"], Difference),
     span(
-        Measure::UpArmHeight,
-        &["R.Acromium"],
-        &["R.Elbow"],
-        Difference,
-    ),
-    span(
-        Measure::UpArmHeight,
-        &["L.Acromium"],
-        &["L.Elbow"],
-        Difference,
-    ),
-    span(
-        Measure::LoArmHeight,
+        M::LoArmHeight,
         &["R.Elbow"],
         &["R.Wrist.Lat", "R.Wrist.Med"],
         Difference,
     ),
     span(
-        Measure::LoArmHeight,
+        M::LoArmHeight,
         &["L.Elbow"],
         &["L.Wrist.Lat", "L.Wrist.Med"],
         Difference,
     ),
-    span(Measure::UpLegWidth, &["R.Knee.Lat"], &["R.Knee.Med"], Ratio),
-    span(Measure::UpLegWidth, &["L.Knee.Lat"], &["L.Knee.Med"], Ratio),
+    span(M::UpLegWidth, &["R.Knee.Lat"], &["R.Knee.Med"], Ratio),
+    span(M::UpLegWidth, &["L.Knee.Lat"], &["L.Knee.Med"], Ratio),
+    span(M::TorsoWidth, &["r_shoulder"], &["l_shoulder"], Difference),
+    span(M::UpLegHeight, &["r_hip"], &["r_knee"], Difference),
+    span(M::UpLegHeight, &["l_hip"], &["l_knee"], Difference),
+    span(M::LoLegHeight, &["r_knee"], &["r_ankle"], Difference),
+    span(M::LoLegHeight, &["l_knee"], &["l_ankle"], Difference),
+    span(M::Foot, &["r_ankle"], &["r_foot"], Ratio),
+    span(M::Foot, &["l_ankle"], &["l_foot"], Ratio),
+    span(M::TorsoHeight, &["spine"], &["neck"], Difference),
+    span(
+        M::HeadHeight,
+        &["neck"],
+        &["head_front", "head_left", "head_right"],
+        Difference,
+    ),
+    span(M::UpArmHeight, &["r_shoulder"], &["r_elbow"], Difference),
+    span(M::UpArmHeight, &["l_shoulder"], &["l_elbow"], Difference),
+    span(M::LoArmHeight, &["r_elbow"], &["r_wrist"], Difference),
+    span(M::LoArmHeight, &["l_elbow"], &["l_wrist"], Difference),
 ];
 
 const fn span(
@@ -163,9 +167,14 @@ const LANDMARKS: [&str; 19] = [
 /// held straight (a bent toe would shorten the heel-to-toe span the foot is sized from).
 fn standing_setup(set: &MarkerSet, limits: &JointLimits) -> (MarkerSet, JointLimits) {
     let mut weighted = set.clone();
-    let landmarks = indices(set, &LANDMARKS).unwrap_or_default();
+    let names: Vec<String> = LANDMARKS.iter().map(|n| n.to_string()).collect();
+    let landmarks = set.match_names(&names);
     for (i, marker) in weighted.markers.iter_mut().enumerate() {
-        marker.weight = if landmarks.contains(&i) { 1000.0 } else { 1.0 };
+        marker.weight = if landmarks.contains(&Some(i)) {
+            1000.0
+        } else {
+            1.0
+        };
     }
     let mut held = limits.clone();
     for joint in [Joint::Waist, Joint::Chest, Joint::LToe, Joint::RToe] {
