@@ -4,13 +4,13 @@
 //! the result is projected into the bounds. Every iterate is feasible, so the solution never
 //! leaves a joint's range, and a joint the data push past its range ends exactly on it.
 //!
-//! A weak prior ω Σ qⱼ² (OpenSim's coordinate tasks, toward the standing pose) decides what
-//! the markers cannot: how a bend splits between the waist and the chest when no marker sits
-//! on the abdomen, a wrist with no marker on the hand. It is small enough that a joint the
-//! markers do see moves by hundredths of a degree for it.
+//! A prior Σ ωⱼ (qⱼ − tⱼ)² (OpenSim's coordinate tasks) decides what the markers cannot: how a
+//! bend splits between the waist and the chest when no marker sits on the abdomen, an arm's
+//! twist when the elbow is straight. The caller says toward what: standing, the previous
+//! frame, or the trial's smoothed angles (crate::smooth).
 
 use crate::model::{Model, State, Twist, DEPTH, VARS};
-use body::{Part, PART_COUNT};
+use body::{Part, JOINT_COUNT, PART_COUNT};
 use glam::{DMat3, DVec3, Vec3};
 
 #[derive(Clone, Copy, Debug)]
@@ -18,7 +18,8 @@ pub struct Settings {
     pub max_iterations: u32,
     /// Converged when an accepted step lowers the cost by less than this fraction.
     pub relative_tolerance: f64,
-    /// ω of the prior, m² of weighted marker error per degree² of joint angle.
+    /// ω of the weak prior toward standing or the previous frame, m² of weighted marker error
+    /// per degree² of joint angle.
     pub prior_weight: f64,
 }
 
@@ -60,19 +61,40 @@ impl Normal {
     }
 }
 
-/// ω Σ qⱼ² over the joint angles that can move.
-fn prior(model: &Model, state: &State, weight: f64) -> f64 {
-    let free = state
-        .angles
-        .iter()
-        .enumerate()
-        .filter(|(k, _)| model.is_free(6 + k));
-    weight * free.map(|(_, q)| q * q).sum::<f64>()
+/// Where the prior pulls the joint angles (degrees, [`State::angles`]' layout) and how hard:
+/// Σ ωⱼ (qⱼ − tⱼ)², ω in m² of weighted marker error per degree².
+#[derive(Clone, Copy, Debug)]
+pub struct Prior {
+    pub target: [f64; 3 * JOINT_COUNT],
+    pub weight: [f64; 3 * JOINT_COUNT],
 }
 
-fn cost(model: &Model, state: &State, measured: &[Vec3], prior_weight: f64) -> f64 {
+impl Prior {
+    /// Toward the standing pose.
+    pub fn standing(weight: f64) -> Prior {
+        Prior::toward([0.0; 3 * JOINT_COUNT], weight)
+    }
+
+    /// Toward `target`, every angle with the same weight.
+    pub fn toward(target: [f64; 3 * JOINT_COUNT], weight: f64) -> Prior {
+        Prior {
+            target,
+            weight: [weight; 3 * JOINT_COUNT],
+        }
+    }
+
+    /// Σ ωⱼ (qⱼ − tⱼ)² over the joint angles that can move.
+    fn cost(&self, model: &Model, state: &State) -> f64 {
+        (0..3 * JOINT_COUNT)
+            .filter(|k| model.is_free(6 + k))
+            .map(|k| self.weight[k] * (state.angles[k] - self.target[k]).powi(2))
+            .sum()
+    }
+}
+
+fn cost(model: &Model, state: &State, measured: &[Vec3], prior: &Prior) -> f64 {
     let frames = model.forward(state);
-    prior(model, state, prior_weight)
+    prior.cost(model, state)
         + measured
             .iter()
             .enumerate()
@@ -151,13 +173,13 @@ fn linearise(
     model: &Model,
     state: &State,
     measured: &[Vec3],
-    prior_weight: f64,
+    prior: &Prior,
     out: &mut Normal,
 ) -> f64 {
     let frames = model.forward(state);
     let centre = model.centre(&frames);
     let mut moments = [Moments::ZERO; PART_COUNT];
-    let mut total = prior(model, state, prior_weight);
+    let mut total = prior.cost(model, state);
     for (i, x) in measured.iter().enumerate() {
         if !x.is_finite() {
             continue;
@@ -177,26 +199,29 @@ fn linearise(
     let twists = model.twists(&frames);
     for &v in model.order() {
         let subtree = &moments[model.var_part(v).index()];
-        let (prior, angle) = if v >= 6 {
-            (prior_weight, state.angles[v - 6])
+        let (weight, off) = if v >= 6 {
+            (
+                prior.weight[v - 6],
+                state.angles[v - 6] - prior.target[v - 6],
+            )
         } else {
             (0.0, 0.0)
         };
-        out.gradient[v] = subtree.gradient(&twists[v]) + prior * angle;
+        out.gradient[v] = subtree.gradient(&twists[v]) + weight * off;
         let u = subtree.times(&twists[v]);
         for (h, &other) in out.hessian[v].iter_mut().zip(model.chain(v)) {
             *h = dot(&u, &twists[other]);
         }
-        out.hessian[v][0] += prior;
+        out.hessian[v][0] += weight;
     }
     total
 }
 
-/// Solves `a x = b` in place for a symmetric positive definite `a` in [`Normal`]'s layout, by
+/// Factorises a symmetric positive definite `a` in [`Normal`]'s layout in place, by
 /// Featherstone's LᵀL factorisation for branching chains: leaves first, it fills in nothing,
 /// so it costs Σ depth² instead of the dense n³. Only the variables of `model.order()` take
 /// part. `false` if `a` is not positive definite.
-fn tree_solve(model: &Model, a: &mut [[f64; DEPTH]; VARS], b: &mut [f64; VARS]) -> bool {
+fn tree_factorise(model: &Model, a: &mut [[f64; DEPTH]; VARS]) -> bool {
     for &k in model.order().iter().rev() {
         let chain = model.chain(k);
         let pivot = a[k][0];
@@ -217,6 +242,11 @@ fn tree_solve(model: &Model, a: &mut [[f64; DEPTH]; VARS], b: &mut [f64; VARS]) 
             }
         }
     }
+    true
+}
+
+/// Solves `a x = b` in place with `a` factorised by [`tree_factorise`].
+fn tree_substitute(model: &Model, a: &[[f64; DEPTH]; VARS], b: &mut [f64; VARS]) {
     // Lᵀ y = b, leaves first; then L x = y, root first.
     for &k in model.order().iter().rev() {
         let chain = model.chain(k);
@@ -232,7 +262,38 @@ fn tree_solve(model: &Model, a: &mut [[f64; DEPTH]; VARS], b: &mut [f64; VARS]) 
         }
         b[k] /= a[k][0];
     }
-    true
+}
+
+/// The entry `v, v` of the inverse of `a` factorised by [`tree_factorise`]: [`tree_substitute`]
+/// of the unit vector of `v`, which touches only `v`'s chain.
+fn tree_inverse_diagonal(model: &Model, a: &[[f64; DEPTH]; VARS], v: usize) -> f64 {
+    let chain = model.chain(v);
+    let n = chain.len();
+    let mut y = [0.0; DEPTH];
+    y[0] = 1.0;
+    for (j, &k) in chain.iter().enumerate() {
+        y[j] /= a[k][0];
+        for e in 1..n - j {
+            y[j + e] -= a[k][e] * y[j];
+        }
+    }
+    for (j, &k) in chain.iter().enumerate().rev() {
+        for e in 1..n - j {
+            y[j] -= a[k][e] * y[j + e];
+        }
+        y[j] /= a[k][0];
+    }
+    y[0]
+}
+
+/// Solves `a x = b` in place for a symmetric positive definite `a` in [`Normal`]'s layout.
+/// `false` if `a` is not positive definite.
+fn tree_solve(model: &Model, a: &mut [[f64; DEPTH]; VARS], b: &mut [f64; VARS]) -> bool {
+    let factorised = tree_factorise(model, a);
+    if factorised {
+        tree_substitute(model, a, b);
+    }
+    factorised
 }
 
 /// Scratch space for solving frames one after another without allocating.
@@ -316,14 +377,43 @@ impl<'a> Solver<'a> {
         }
     }
 
-    /// Improves `state` (the warm start: the previous frame's solution) towards the markers
-    /// `measured` (in set order, NaN where missing).
-    pub fn solve(&mut self, state: &mut State, measured: &[Vec3]) -> Outcome {
+    /// How uncertain each joint angle of `state` is, given the markers `measured` and `prior`:
+    /// the diagonal of the inverse of the Gauss–Newton Hessian (degrees² per m² of weighted
+    /// marker error), correlations with every other variable included. Infinite for the
+    /// angles not solved.
+    pub fn variances(
+        &mut self,
+        state: &State,
+        measured: &[Vec3],
+        prior: &Prior,
+    ) -> [f64; 3 * JOINT_COUNT] {
         let model = self.model;
-        let prior_weight = self.settings.prior_weight;
+        let mut out = [f64::INFINITY; 3 * JOINT_COUNT];
+        linearise(model, state, measured, prior, &mut self.normal);
+        let factor = &mut self.damped.hessian;
+        *factor = self.normal.hessian;
+        if !tree_factorise(model, factor) {
+            return out;
+        }
+        for &v in model.order().iter().filter(|&&v| v >= 6) {
+            out[v - 6] = tree_inverse_diagonal(model, factor, v);
+        }
+        out
+    }
+
+    /// Improves `state` (the warm start: the previous frame's solution) towards the markers
+    /// `measured` (in set order, NaN where missing), with the settings' prior toward standing.
+    pub fn solve(&mut self, state: &mut State, measured: &[Vec3]) -> Outcome {
+        let prior = Prior::standing(self.settings.prior_weight);
+        self.solve_with(state, measured, &prior)
+    }
+
+    /// [`Solver::solve`] with another prior.
+    pub fn solve_with(&mut self, state: &mut State, measured: &[Vec3], prior: &Prior) -> Outcome {
+        let model = self.model;
         *state = model.projected(state);
         let mut lambda = 1e-3;
-        let mut current = linearise(model, state, measured, prior_weight, &mut self.normal);
+        let mut current = linearise(model, state, measured, prior, &mut self.normal);
         for iteration in 1..=self.settings.max_iterations {
             let g = &self.normal.gradient;
             let mut held = [false; VARS];
@@ -343,7 +433,7 @@ impl<'a> Solver<'a> {
             for _ in 0..12 {
                 if let Some(step) = self.step_within_bounds(state, &mut held, lambda, scale) {
                     let trial = model.stepped(state, &step);
-                    let trial_cost = cost(model, &trial, measured, prior_weight);
+                    let trial_cost = cost(model, &trial, measured, prior);
                     if trial_cost < current && trial.is_finite() {
                         accepted = Some((trial, trial_cost));
                         lambda = (lambda * 0.2).max(1e-12);
@@ -369,7 +459,7 @@ impl<'a> Solver<'a> {
                     cost: next_cost,
                 };
             }
-            current = linearise(model, state, measured, prior_weight, &mut self.normal);
+            current = linearise(model, state, measured, prior, &mut self.normal);
         }
         Outcome {
             iterations: self.settings.max_iterations,
@@ -425,7 +515,13 @@ mod tests {
     fn the_moments_give_the_jacobians_normal_equations() {
         let (model, state, measured) = problem();
         let mut normal = Normal::zero();
-        linearise(&model, &state, &measured, 0.0, &mut normal);
+        linearise(
+            &model,
+            &state,
+            &measured,
+            &Prior::standing(0.0),
+            &mut normal,
+        );
         let frames = model.forward(&state);
         let twists = model.twists(&frames);
         // JᵀWJ and JᵀW r marker by marker, every solved variable's column.
@@ -470,7 +566,13 @@ mod tests {
     fn the_tree_factorisation_solves_the_normal_equations() {
         let (model, state, measured) = problem();
         let mut normal = Normal::zero();
-        linearise(&model, &state, &measured, 1e-7, &mut normal);
+        linearise(
+            &model,
+            &state,
+            &measured,
+            &Prior::standing(1e-7),
+            &mut normal,
+        );
         let original = normal.clone();
         let mut x = normal.gradient;
         assert!(tree_solve(&model, &mut normal.hessian, &mut x));
@@ -486,6 +588,14 @@ mod tests {
                 back[v],
                 original.gradient[v]
             );
+        }
+        // The inverse's diagonal, from the factor, as a full solve of each unit vector has it.
+        for &v in model.order() {
+            let mut unit = [0.0; VARS];
+            unit[v] = 1.0;
+            tree_substitute(&model, &normal.hessian, &mut unit);
+            let diagonal = tree_inverse_diagonal(&model, &normal.hessian, v);
+            assert!((diagonal - unit[v]).abs() <= 1e-9 * unit[v].abs(), "{v}");
         }
         let mut singular = [[0.0; DEPTH]; VARS];
         assert!(!tree_solve(&model, &mut singular, &mut [1.0; VARS]));

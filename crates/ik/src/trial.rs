@@ -3,7 +3,8 @@
 //! and the report of how well every frame fits.
 
 use crate::model::{joint_var, Model, State};
-use crate::solver::{Outcome, Settings, Solver};
+use crate::smooth::smooth;
+use crate::solver::{Outcome, Prior, Settings, Solver};
 use animation::{Clip, Keyframe, Repeat};
 use body::{Axis, Body, Ground, Joint, JointLimits};
 use glam::{DQuat, DVec3, Vec3};
@@ -165,7 +166,8 @@ pub fn solve_trial(
 ) -> Result<Solution, IkError> {
     let placed = set.place(body);
     let model = Model::new(body, limits, &placed);
-    let mut solver = Solver::new(&model, Settings::default());
+    let settings = Settings::default();
+    let mut solver = Solver::new(&model, settings);
     let measured = measured_in_set_order(set, file);
     let (unmatched, missing) = markers::set::unmatched(set, file);
     let shared = set.markers.len() - missing.len();
@@ -189,7 +191,10 @@ pub fn solve_trial(
             let (state, outcome) = match previous {
                 None => first_guess(&mut solver, row),
                 Some(mut state) => {
-                    let outcome = solver.solve(&mut state, row);
+                    // Toward the previous frame, not standing: a prior toward standing pulls
+                    // large angles in (a golf swing's lead arm by a quarter).
+                    let prior = Prior::toward(state.angles, settings.prior_weight);
+                    let outcome = solver.solve_with(&mut state, row, &prior);
                     (state, outcome)
                 }
             };
@@ -212,6 +217,14 @@ pub fn solve_trial(
         }
         progress(f);
     }
+    smooth(
+        &mut solver,
+        &measured,
+        &mut states,
+        &mut outcomes,
+        file.rate,
+        &settings,
+    );
     let states = filled(&states);
     let report = report(&model, set, file, &measured, &states, &outcomes, unmatched);
     Ok(Solution { states, report })

@@ -1,5 +1,5 @@
-//! Ground truth: the seed's walk on a measured person, its virtual markers with 5 mm Gaussian
-//! noise on every coordinate and 10 % of them dropped, solved back. The figures of issue 9:
+//! Ground truth: the seed's walk and a golf swing on a measured person, their virtual markers
+//! with 5 mm Gaussian noise on every coordinate and 10 % of them dropped, solved back. The figures of issue 9:
 //! joint angles within 2° RMS per joint, marker RMS within 1.2× the noise, no limit violated;
 //! and a knee the data bend past its range ends exactly on its bound.
 
@@ -61,6 +61,7 @@ fn record(
     body: &Body,
     set: &MarkerSet,
     poses: &[Pose],
+    rate: f64,
     noise_m: f64,
     dropped: f64,
     seed: u64,
@@ -74,7 +75,7 @@ fn record(
             out
         })
         .collect();
-    let clean = placed.record(&posed, 20.0);
+    let clean = placed.record(&posed, rate);
     let mut rng = Rng(seed);
     let (mut squares, mut kept) = (0.0, 0usize);
     let mut positions = Vec::new();
@@ -95,7 +96,7 @@ fn record(
         }
     }
     Noisy {
-        markers: Markers::new(clean.names.clone(), 20.0, clean.times.clone(), positions),
+        markers: Markers::new(clean.names.clone(), rate, clean.times.clone(), positions),
         noise_rms: (squares / kept.max(1) as f64).sqrt(),
     }
 }
@@ -119,19 +120,43 @@ fn joint_rms(truth: &[Pose], solved: &[Pose]) -> Vec<(Joint, f64)> {
         .collect()
 }
 
-/// What a set must recover: joints within 2° RMS, the ceiling every other seen joint stays
-/// under, and the joints the set cannot see (no marker moves with them), only reported.
+/// What a set must recover: every joint it sees within `ceiling` RMS (the issue's 2°) but
+/// those with a ceiling of their own (what is reached; docs/ik.md says why), and the joints
+/// the set cannot see (no marker moves with them), only reported.
 struct Expected<'a> {
-    within_2: &'a [Joint],
     ceiling: f64,
+    own: &'a [(Joint, f64)],
     unseen: &'a [Joint],
+}
+
+impl Expected<'_> {
+    fn check(&self, name: &str, errors: &[(Joint, f64)]) {
+        for &(joint, rms) in errors {
+            eprintln!("  {:<11} {rms:.2}°", joint.name());
+        }
+        for &(joint, rms) in errors {
+            if self.unseen.contains(&joint) {
+                continue;
+            }
+            let ceiling = self
+                .own
+                .iter()
+                .find(|(j, _)| *j == joint)
+                .map_or(self.ceiling, |(_, c)| *c);
+            assert!(
+                rms <= ceiling,
+                "{name}: {} off by {rms:.2}° RMS (at most {ceiling}°)",
+                joint.name()
+            );
+        }
+    }
 }
 
 fn check_walk(set_name: &str, expected: Expected) {
     let (profile, body) = person();
     let set = MarkerSet::named_or_file(set_name).expect("set");
     let truth = walk_poses(&profile);
-    let noisy = record(&body, &set, &truth, 0.005, 0.10, 9);
+    let noisy = record(&body, &set, &truth, 20.0, 0.005, 0.10, 9);
     let solution =
         solve_trial(&body, &profile.limits, &set, &noisy.markers, |_| {}).expect("solve");
     let solved: Vec<Pose> = solution.states.iter().map(|s| s.to_pose()).collect();
@@ -142,10 +167,7 @@ fn check_walk(set_name: &str, expected: Expected) {
         noisy.noise_rms * 1e3,
         summary.max_m * 1e3
     );
-    let errors = joint_rms(&truth, &solved);
-    for (joint, rms) in &errors {
-        eprintln!("  {:<11} {rms:.2}°", joint.name());
-    }
+    expected.check(set_name, &joint_rms(&truth, &solved));
     assert_eq!(summary.frames_failed, 0, "{set_name}: every frame solved");
     assert!(
         summary.rms_m <= 1.2 * noisy.noise_rms,
@@ -153,21 +175,6 @@ fn check_walk(set_name: &str, expected: Expected) {
         summary.rms_m,
         noisy.noise_rms
     );
-    for (joint, rms) in errors {
-        if expected.within_2.contains(&joint) {
-            assert!(
-                rms <= 2.0,
-                "{set_name}: {} off by {rms:.2}° RMS",
-                joint.name()
-            );
-        } else if !expected.unseen.contains(&joint) {
-            assert!(
-                rms <= expected.ceiling,
-                "{set_name}: {} off by {rms:.2}° RMS",
-                joint.name()
-            );
-        }
-    }
     for (f, pose) in solved.iter().enumerate() {
         assert_eq!(
             profile.limits.violated_by(pose).count(),
@@ -178,17 +185,15 @@ fn check_walk(set_name: &str, expected: Expected) {
     }
 }
 
-// 5 mm of noise on each coordinate of markers a few centimetres apart leaves each frame's
-// angles a few degrees uncertain: per-frame fits (no smoothing over time) reach 2° only where
-// the markers are far apart (docs/ik.md has the table).
+// Smoothed over time (docs/ik.md), gait2354 recovers every joint it sees within 2°.
 #[test]
-fn walk_with_gait2354_recovers_the_legs_within_2_degrees() {
+fn walk_with_gait2354_recovers_every_joint_within_2_degrees() {
     use Joint::*;
     check_walk(
         "gait2354",
         Expected {
-            within_2: &[LHip, RHip, LKnee, RKnee],
-            ceiling: 5.0,
+            ceiling: 2.0,
+            own: &[],
             // gait2354 has no marker on the hands or the toes (Toe.Tip is on the foot, as in
             // OpenSim's model).
             unseen: &[LWrist, RWrist, LToe, RToe],
@@ -196,14 +201,25 @@ fn walk_with_gait2354_recovers_the_legs_within_2_degrees() {
     );
 }
 
+// seed21's markers sit on the joints: an arm's twist rests on the elbow's bend alone, and a
+// walk's elbows bend little.
 #[test]
 fn walk_with_seed21_recovers_the_joints_it_sees() {
     use Joint::*;
     check_walk(
         "seed21",
         Expected {
-            within_2: &[RKnee],
-            ceiling: 10.0,
+            ceiling: 2.0,
+            own: &[
+                (LShoulder, 4.5),
+                (RShoulder, 4.5),
+                (LElbow, 6.0),
+                (RElbow, 6.0),
+                (LWrist, 5.0),
+                (RWrist, 5.0),
+                (LAnkle, 4.0),
+                (RAnkle, 4.0),
+            ],
             // seed21 has no marker beyond the ball of the foot.
             unseen: &[LToe, RToe],
         },
@@ -228,7 +244,7 @@ fn golf_swing_with_gait2354() {
         .map(|f| inside_every_range(clip.sample_frame(f, rate), &profile.limits))
         .collect();
     let set = MarkerSet::named_or_file("gait2354").expect("set");
-    let noisy = record(&body, &set, &truth, 0.005, 0.10, 5);
+    let noisy = record(&body, &set, &truth, f64::from(rate), 0.005, 0.10, 5);
     let solution =
         solve_trial(&body, &profile.limits, &set, &noisy.markers, |_| {}).expect("solve");
     let solved: Vec<Pose> = solution.states.iter().map(|s| s.to_pose()).collect();
@@ -238,31 +254,23 @@ fn golf_swing_with_gait2354() {
         summary.rms_m * 1e3,
         noisy.noise_rms * 1e3
     );
-    let errors = joint_rms(&truth, &solved);
-    for (joint, rms) in &errors {
-        eprintln!("  {:<11} {rms:.2}°", joint.name());
-    }
     assert_eq!(summary.frames_failed, 0);
     assert!(summary.rms_m <= 1.2 * noisy.noise_rms);
-    for (joint, rms) in errors {
-        let ceiling = if [LHip, RHip, LKnee, RKnee].contains(&joint) {
-            2.0
-        } else if [LShoulder, LElbow, RElbow].contains(&joint) {
-            // The lead arm's twist and the forearms' turn rest on markers 4 cm from the
-            // bone: the prior toward standing pulls those large angles in (docs/ik.md).
-            25.0
-        } else {
-            5.0
-        };
+    Expected {
+        ceiling: 2.0,
+        own: &[
+            // At the top of the backswing the lead shoulder sits on three bounds, its x and
+            // z axes 20° apart: each is uncertain alone, and smoothing rounds the corner the
+            // truth turns there (docs/ik.md).
+            (LShoulder, 6.5),
+            (RShoulder, 2.5),
+            (Waist, 3.0),
+            (Chest, 3.5),
+        ],
         // gait2354 has no marker on the hands or the toes.
-        if ![LWrist, RWrist, LToe, RToe].contains(&joint) {
-            assert!(
-                rms <= ceiling,
-                "golf: {} off by {rms:.2}° RMS",
-                joint.name()
-            );
-        }
+        unseen: &[LWrist, RWrist, LToe, RToe],
     }
+    .check("golf", &joint_rms(&truth, &solved));
     for pose in &solved {
         assert_eq!(profile.limits.violated_by(pose).count(), 0);
     }
@@ -381,7 +389,7 @@ fn a_knee_pushed_past_its_range_sits_on_the_bound() {
     let mut pose = Pose::default();
     pose.set_angle(Part::LLowerLeg, Axis::X, -15.0); // hyperextended: the range starts at 0
     pose.set_angle(Part::RLowerLeg, Axis::X, 150.0); // beyond full flexion, 135
-    let noisy = record(&body, &set, &[pose, pose], 0.0, 0.0, 1);
+    let noisy = record(&body, &set, &[pose, pose], 20.0, 0.0, 0.0, 1);
     let solution =
         solve_trial(&body, &profile.limits, &set, &noisy.markers, |_| {}).expect("solve");
     let solved = solution.states[1].to_pose();
@@ -408,7 +416,7 @@ fn frames_with_too_few_markers_are_interpolated_and_marked() {
     let (profile, body) = person();
     let set = MarkerSet::named_or_file("seed21").expect("set");
     let truth = walk_poses(&profile);
-    let clean = record(&body, &set, &truth[..10], 0.0, 0.0, 1).markers;
+    let clean = record(&body, &set, &truth[..10], 20.0, 0.0, 0.0, 1).markers;
     // Frame 4 keeps only three markers.
     let mut positions = Vec::new();
     for f in 0..clean.frame_count() {
