@@ -344,3 +344,69 @@ pub fn stature_from(set: &MarkerSet, trial: &Markers) -> Option<f32> {
     }
     (!heights.is_empty()).then(|| heights.iter().sum::<f32>() / heights.len() as f32)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use body::Pose;
+
+    /// A standing person's markers of `set`, `hidden` ones never seen.
+    fn standing(profile: &Profile, set: &MarkerSet, hidden: &[&str]) -> Markers {
+        let body = Body::new(profile.size.clone());
+        let posed = body.pose(&Pose::default());
+        let recorded = set.place(&body).record(&[posed.clone(), posed], 30.0);
+        let positions = (0..recorded.frame_count())
+            .flat_map(|f| {
+                recorded
+                    .frame(f)
+                    .iter()
+                    .zip(&recorded.names)
+                    .map(|(p, name)| {
+                        if hidden.contains(&name.as_str()) {
+                            Vec3::NAN
+                        } else {
+                            *p
+                        }
+                    })
+            })
+            .collect();
+        Markers::new(
+            recorded.names.clone(),
+            30.0,
+            recorded.times.clone(),
+            positions,
+        )
+    }
+
+    #[test]
+    fn what_the_markers_do_not_span_keeps_the_tables_value(
+    ) -> Result<(), Box<dyn std::error::Error>> {
+        let set = MarkerSet::named_or_file("gait2354")?;
+        let mut person = Profile::from_stature(1.75, "p")?;
+        for measure in [M::UpLegHeight, M::LoLegHeight, M::UpArmHeight] {
+            let value = person.size.get(measure);
+            person.size.set(measure, value * 1.15)?;
+        }
+        // No knee markers: neither the thigh nor the shank has a span.
+        let knees = ["R.Knee.Lat", "R.Knee.Med", "L.Knee.Lat", "L.Knee.Med"];
+        let trial = standing(&person, &set, &knees);
+        let table = Profile::from_stature(1.75, "p")?;
+        let fitted = fit_size(&table, &set, &trial)?;
+        for measure in [M::UpLegHeight, M::LoLegHeight] {
+            assert_eq!(
+                fitted.size.get(measure),
+                table.size.get(measure),
+                "{measure}"
+            );
+        }
+        // With the knees seen, every segment is sized. (Without them the legs, left short,
+        // skew the solved standing pose and the spans across the shoulder with it: the upper
+        // arm came out 2.3 cm off.)
+        let fitted = fit_size(&table, &set, &standing(&person, &set, &[]))?;
+        for measure in [M::UpLegHeight, M::LoLegHeight, M::UpArmHeight] {
+            let (want, got) = (person.size.get(measure), fitted.size.get(measure));
+            assert!((want - got).abs() < 2e-3, "{measure} {want} vs {got}");
+        }
+        Ok(())
+    }
+}
