@@ -201,8 +201,8 @@ fn walk_with_gait2354_recovers_every_joint_within_2_degrees() {
     );
 }
 
-// seed21's markers sit on the joints: an arm's twist rests on the elbow's bend alone, and a
-// walk's elbows bend little.
+// seed21 has one marker a segment on the arms: an upper arm's twist rests on the elbow
+// marker alone and a forearm's turn on the wrist's, each a few centimetres off the bone.
 #[test]
 fn walk_with_seed21_recovers_the_joints_it_sees() {
     use Joint::*;
