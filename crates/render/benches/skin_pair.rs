@@ -124,19 +124,32 @@ fn main() {
         group.finish();
     }
     criterion.final_summary();
-    const FRAMES_TIMED: usize = 200;
-    println!("CPU time per frame (all threads), {FRAMES_TIMED} frames each:");
-    let mut per_look = Vec::new();
-    for (look, scenes) in &looks {
-        let start = cpu_seconds();
-        for frame in 0..FRAMES_TIMED {
-            renderer
-                .render(&scenes[frame % scenes.len()], &camera)
-                .expect("render");
+    // The looks take turns, ten frames at a time, so a change in the machine's load falls on
+    // both alike.
+    const BLOCKS: usize = 40;
+    const BLOCK: usize = 10;
+    println!(
+        "CPU time per frame (all threads), {} frames each, in turns of {BLOCK}:",
+        BLOCKS * BLOCK
+    );
+    let mut seconds = vec![0.0; looks.len()];
+    for block in 0..BLOCKS {
+        for ((_, scenes), spent) in looks.iter().zip(&mut seconds) {
+            let start = cpu_seconds();
+            for frame in block * BLOCK..(block + 1) * BLOCK {
+                renderer
+                    .render(&scenes[frame % scenes.len()], &camera)
+                    .expect("render");
+            }
+            *spent += cpu_seconds() - start;
         }
-        let per_frame = (cpu_seconds() - start) / FRAMES_TIMED as f64 * 1000.0;
-        println!("  {look:<10} {per_frame:7.2} ms");
-        per_look.push(per_frame);
     }
-    println!("  skin / mannequin: {:.2}×", per_look[1] / per_look[0]);
+    let per_frame: Vec<f64> = seconds
+        .iter()
+        .map(|s| s / (BLOCKS * BLOCK) as f64 * 1000.0)
+        .collect();
+    for ((look, _), ms) in looks.iter().zip(&per_frame) {
+        println!("  {look:<10} {ms:7.2} ms");
+    }
+    println!("  skin / mannequin: {:.2}×", per_frame[1] / per_frame[0]);
 }
