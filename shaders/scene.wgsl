@@ -137,7 +137,14 @@ fn rotate(q: vec4<f32>, v: vec3<f32>) -> vec3<f32> {
     return v + q.w * t + cross(q.xyz, t);
 }
 
-fn skin(in: SkinnedIn, view_proj: mat4x4<f32>) -> VertexOut {
+// What a skinned vertex hands on: its position and lit colour only (no checker), so a software
+// rasterizer sets up and interpolates one attribute a triangle rather than four.
+struct SkinnedOut {
+    @builtin(position) clip: vec4<f32>,
+    @location(0) color: vec3<f32>,
+}
+
+fn skin(in: SkinnedIn, view_proj: mat4x4<f32>) -> SkinnedOut {
     let pivot = joints.real[in.joint.x];
     var blend = Blend(vec4<f32>(0.0), vec4<f32>(0.0), vec3<f32>(0.0));
     blend = add_joint(blend, pivot, in.joint.x, in.weight.x);
@@ -150,17 +157,11 @@ fn skin(in: SkinnedIn, view_proj: mat4x4<f32>) -> VertexOut {
     let translation = 2.0 * (real.w * dual.xyz - dual.w * real.xyz + cross(real.xyz, dual.xyz));
     let world = vec4<f32>(rotate(real, in.position) + translation, 1.0);
     let color = lit(blend.color, rotate(real, in.normal));
-    var out: VertexOut;
-    out.clip = view_proj * world;
-    out.color = encode_srgb(color);
-    out.dark = out.color;
-    out.floor_position = world.xz;
-    out.checker = 0.0;
-    return out;
+    return SkinnedOut(view_proj * world, encode_srgb(color));
 }
 
 @vertex
-fn vs_skinned_multiview(in: SkinnedIn, @builtin(view_index) view: u32) -> VertexOut {
+fn vs_skinned_multiview(in: SkinnedIn, @builtin(view_index) view: u32) -> SkinnedOut {
     if view == 0u {
         return skin(in, views.first);
     }
@@ -168,7 +169,7 @@ fn vs_skinned_multiview(in: SkinnedIn, @builtin(view_index) view: u32) -> Vertex
 }
 
 @vertex
-fn vs_skinned_single(in: SkinnedIn) -> VertexOut {
+fn vs_skinned_single(in: SkinnedIn) -> SkinnedOut {
     return skin(in, views.first);
 }
 
@@ -180,5 +181,10 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
             return vec4<f32>(in.dark, 1.0);
         }
     }
+    return vec4<f32>(in.color, 1.0);
+}
+
+@fragment
+fn fs_skinned(in: SkinnedOut) -> @location(0) vec4<f32> {
     return vec4<f32>(in.color, 1.0);
 }

@@ -231,6 +231,7 @@ impl Renderer {
             color_format: options.color_format,
         };
         let fragment = ShaderModule::new(ctx, spirv!("scene", "fs_main"))?;
+        let skinned_fragment = ShaderModule::new(ctx, spirv!("scene", "fs_skinned"))?;
         let layout = renderer.skinned.layout;
         let create = |vertex: &ShaderModule<'_>, entry: &std::ffi::CStr, view_mask, skinned| {
             let (bindings, attributes): (&[_], &[_]) = if skinned {
@@ -238,13 +239,18 @@ impl Renderer {
             } else {
                 (&BINDINGS, &ATTRIBUTES)
             };
+            let (fragment, fragment_entry) = if skinned {
+                (&skinned_fragment, c"fs_skinned")
+            } else {
+                (&fragment, c"fs_main")
+            };
             create_pipeline(
                 ctx,
                 &PipelineDesc {
                     vertex,
                     vertex_entry: entry,
-                    fragment: &fragment,
-                    fragment_entry: c"fs_main",
+                    fragment,
+                    fragment_entry,
                     layout,
                     vertex_input: vk::PipelineVertexInputStateCreateInfo::default()
                         .vertex_binding_descriptions(bindings)
