@@ -137,15 +137,45 @@ fn ik_solves_virtual_markers_into_a_motion_that_plays() {
     }
 }
 
+/// The seed walk's seed21 markers, written to `dir/walk.trc`.
+fn seed21_walk(dir: &Path) -> std::path::PathBuf {
+    let trc = dir.join("walk.trc");
+    let made = mannequin(&["markers", "--set", "seed21", "--out", path(&trc)]);
+    assert!(made.status.success(), "{}", stderr_of(&made));
+    trc
+}
+
+/// `ik --filter HZ` solves the low-passed markers: at 1 Hz the walk's quick knee bend is
+/// rounded off.
+#[test]
+fn ik_low_passes_the_markers_when_asked() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let trc = seed21_walk(dir.path());
+    let deepest_knee = |filter: &[&str]| {
+        let out = dir.path().join("walk.toml");
+        let mut args = vec!["ik", path(&trc), "--set", "seed21", "--out", path(&out)];
+        args.extend(filter);
+        args.push("--overwrite");
+        let run = mannequin(&args);
+        assert!(run.status.success(), "{}", stderr_of(&run));
+        let played = mannequin(&["animate", "--motion", path(&out)]);
+        assert!(played.status.success(), "{}", stderr_of(&played));
+        String::from_utf8_lossy(&played.stdout)
+            .lines()
+            .map(|line| {
+                let frame: serde_json::Value = serde_json::from_str(line).expect("JSON");
+                frame["angles"]["l_loleg"].as_f64().expect("l_loleg")
+            })
+            .fold(f64::MIN, f64::max)
+    };
+    let (plain, filtered) = (deepest_knee(&[]), deepest_knee(&["--filter", "1"]));
+    assert!(filtered < plain - 2.0, "{filtered} vs {plain}");
+}
+
 #[test]
 fn ik_refuses_bad_input_by_name() {
     let dir = tempfile::tempdir().expect("tempdir");
-    let trc = dir.path().join("walk.trc");
-    assert!(
-        mannequin(&["markers", "--set", "seed21", "--out", path(&trc)])
-            .status
-            .success()
-    );
+    let trc = seed21_walk(dir.path());
     let out = dir.path().join("out.toml");
     let missing = assert_clean_failure(&mannequin(&[
         "ik",
@@ -176,6 +206,20 @@ fn ik_refuses_bad_input_by_name() {
     assert!(
         extension.contains("expected an output ending in .bvh or .toml"),
         "{extension}"
+    );
+    let cutoff = assert_clean_failure(&mannequin(&[
+        "ik",
+        path(&trc),
+        "--set",
+        "seed21",
+        "--filter",
+        "50",
+        "--out",
+        path(&out),
+    ]));
+    assert!(
+        cutoff.contains("--filter") && cutoff.contains("50 Hz"),
+        "{cutoff}"
     );
     std::fs::write(dir.path().join("bad.trc"), "PathFileType\t4\n").expect("write");
     let cut = assert_clean_failure(&mannequin(&[

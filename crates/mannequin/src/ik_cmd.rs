@@ -27,6 +27,10 @@ pub struct IkArgs {
     /// The lab's vertical axis (default: y for TRC, z for C3D).
     #[arg(long, value_enum)]
     pub up: Option<UpArg>,
+    /// Low-pass the markers before solving, cutoff in Hz (zero-phase fourth-order Butterworth,
+    /// gaps kept; off by default: the solve smooths over time itself, see docs/ik.md).
+    #[arg(long, value_name = "HZ")]
+    pub filter: Option<f64>,
     /// Replace the output files if they exist.
     #[arg(long)]
     pub overwrite: bool,
@@ -93,6 +97,10 @@ pub fn run(args: IkArgs) -> anyhow::Result<()> {
     };
     let body = Body::new(profile.size.clone());
     let file = markers::read_file(&args.markers, args.up.map(UpAxis::from))?;
+    let file = match args.filter {
+        Some(hz) => markers::low_passed(&file, hz).context("--filter")?,
+        None => file,
+    };
     let bar = crate::render_cmd::progress_bar(file.frame_count() as u64);
     let started = std::time::Instant::now();
     let solution = ik::solve_trial(&body, &profile.limits, &set, &file, |_| bar.inc(1))

@@ -1,13 +1,16 @@
 //! Optical motion capture: marker trajectories from TRC and C3D files (in metres, in our axes:
 //! +y up), TRC written back, marker sets (which marker sits where on which part of our body)
-//! and the virtual markers a posed body carries. Nothing of solving; see the `ik` crate.
+//! and the virtual markers a posed body carries, and the zero-phase low-pass labs apply before
+//! IK. Nothing of solving; see the `ik` crate.
 
 pub mod c3d;
 pub mod data;
+pub mod filter;
 pub mod set;
 pub mod trc;
 
 pub use data::{MarkerError, Markers, UpAxis, MAX_COORDINATE_M};
+pub use filter::{low_passed, FilterError};
 pub use set::{MarkerSet, PlacedSet, SetError, SetMarker, BUILT_IN};
 
 use std::path::Path;
