@@ -2,7 +2,7 @@
 //! angles, most into the angles the markers determine least (a forearm's turn, from markers
 //! a few centimetres off the bone). After that first pass, each joint angle's track over the
 //! frames is smoothed, each frame weighted by how well its markers determine that angle (the
-//! inverse of its variance, correlations included), with a penalty on its angular
+//! inverse of its variance, [`Solver::variances`]), with a penalty on its angular
 //! acceleration: the less an angle is determined, the lower the frequencies kept. Each frame
 //! is then solved again with a prior toward its smoothed angles, so every frame still ends
 //! inside every range (the bounds are the solver's, nothing is clamped).
@@ -14,6 +14,8 @@ use glam::{DVec3, Vec3};
 
 /// The lowest cutoff frequency the smoothing may take an angle to, Hz.
 pub const MIN_CUTOFF_HZ: f64 = 1.0;
+/// The time over which the track's second differences are measured, seconds.
+pub const STRIDE_S: f64 = 0.1;
 /// The true second differences are taken to be at least those of this angular acceleration,
 /// degrees per second² (a track the noise seems to explain entirely is not flattened).
 pub const ACCELERATION_FLOOR: f64 = 100.0;
@@ -202,18 +204,24 @@ pub fn smooth(
 /// over the power of the track's true second differences (a Wiener filter's ratio), that power
 /// being what the first pass's second differences hold beyond the noise the variances put in
 /// them. Capped so that no frame is smoothed below [`MIN_CUTOFF_HZ`] of what its own markers
-/// say: an angle's variance is per axis, and where two axes are nearly aligned (a shoulder
-/// lifted high) each is uncertain alone while their sum is not.
+/// say: each angle is smoothed alone, its variance taking in every other joint's uncertainty,
+/// so what the markers decide of two joints together (an upper arm's twist with the forearm's
+/// turn) would be smoothed as loosely as each of them is known alone.
 fn acceleration_weights(values: &[f64], weights: &[f64], noise: f64, rate: f64) -> Vec<f64> {
+    // Second differences over `stride` frames: at a high rate one frame's is all noise (the
+    // motion's shrinks with the square of the step, the noise's does not), so it is taken over
+    // about STRIDE_S and scaled back to one frame's.
+    let stride = ((STRIDE_S * rate).round() as usize).max(1);
     let (mut power, mut count) = (0.0, 0usize);
-    for f in 1..values.len().saturating_sub(1) {
-        let spread = &weights[f - 1..=f + 1];
+    for f in stride..values.len().saturating_sub(stride) {
+        let spread = [weights[f - stride], weights[f], weights[f + stride]];
         if spread.iter().all(|&w| w > 0.0) {
-            let d = values[f - 1] - 2.0 * values[f] + values[f + 1];
+            let d = values[f - stride] - 2.0 * values[f] + values[f + stride];
             power += d * d - noise * (1.0 / spread[0] + 4.0 / spread[1] + 1.0 / spread[2]);
             count += 1;
         }
     }
+    let power = power / (stride as f64).powi(4);
     let floor = (ACCELERATION_FLOOR / (rate * rate)).powi(2);
     let power = if count > 0 {
         (power / count as f64).max(floor)

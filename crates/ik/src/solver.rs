@@ -264,9 +264,10 @@ fn tree_substitute(model: &Model, a: &[[f64; DEPTH]; VARS], b: &mut [f64; VARS])
     }
 }
 
-/// The entry `v, v` of the inverse of `a` factorised by [`tree_factorise`]: [`tree_substitute`]
-/// of the unit vector of `v`, which touches only `v`'s chain.
-fn tree_inverse_diagonal(model: &Model, a: &[[f64; DEPTH]; VARS], v: usize) -> f64 {
+/// The entries `v, w` of the inverse of `a` factorised by [`tree_factorise`] for every `w` of
+/// `v`'s chain, in the chain's order: [`tree_substitute`] of the unit vector of `v`, which
+/// touches only that chain.
+fn tree_inverse_column(model: &Model, a: &[[f64; DEPTH]; VARS], v: usize) -> [f64; DEPTH] {
     let chain = model.chain(v);
     let n = chain.len();
     let mut y = [0.0; DEPTH];
@@ -283,7 +284,7 @@ fn tree_inverse_diagonal(model: &Model, a: &[[f64; DEPTH]; VARS], v: usize) -> f
         }
         y[j] /= a[k][0];
     }
-    y[0]
+    y
 }
 
 /// Solves `a x = b` in place for a symmetric positive definite `a` in [`Normal`]'s layout.
@@ -377,10 +378,14 @@ impl<'a> Solver<'a> {
         }
     }
 
-    /// How uncertain each joint angle of `state` is, given the markers `measured` and `prior`:
-    /// the diagonal of the inverse of the Gauss–Newton Hessian (degrees² per m² of weighted
-    /// marker error), correlations with every other variable included. Infinite for the
-    /// angles not solved.
+    /// How uncertain each joint angle of `state` is, given the markers `measured` and `prior`
+    /// (degrees² per m² of weighted marker error): given its joint's other axes and nothing of
+    /// the other variables. From the inverse of the Gauss–Newton Hessian, each joint's block
+    /// (every other variable's uncertainty taken in: the split of a bend between waist and
+    /// chest stays as loose as the markers leave it), conditioned on the joint's other axes:
+    /// a joint's axes are read together from the same markers, and where two of them nearly
+    /// align (a shoulder lifted high) each is loose alone while their sum is not. Infinite for
+    /// the angles not solved.
     pub fn variances(
         &mut self,
         state: &State,
@@ -395,8 +400,23 @@ impl<'a> Solver<'a> {
         if !tree_factorise(model, factor) {
             return out;
         }
+        // Each joint's block of the inverse (its axes that are solved; the identity elsewhere,
+        // which leaves the others' entries of its inverse as they are).
+        let mut blocks = [DMat3::IDENTITY; JOINT_COUNT];
         for &v in model.order().iter().filter(|&&v| v >= 6) {
-            out[v - 6] = tree_inverse_diagonal(model, factor, v);
+            let column = tree_inverse_column(model, factor, v);
+            let (joint, axis) = ((v - 6) / 3, (v - 6) % 3);
+            for (&w, &entry) in model.chain(v).iter().zip(&column) {
+                if w >= 6 && (w - 6) / 3 == joint {
+                    let other = (w - 6) % 3;
+                    blocks[joint].col_mut(axis)[other] = entry;
+                    blocks[joint].col_mut(other)[axis] = entry;
+                }
+            }
+        }
+        for &v in model.order().iter().filter(|&&v| v >= 6) {
+            let (joint, axis) = ((v - 6) / 3, (v - 6) % 3);
+            out[v - 6] = 1.0 / blocks[joint].inverse().col(axis)[axis];
         }
         out
     }
@@ -594,7 +614,7 @@ mod tests {
             let mut unit = [0.0; VARS];
             unit[v] = 1.0;
             tree_substitute(&model, &normal.hessian, &mut unit);
-            let diagonal = tree_inverse_diagonal(&model, &normal.hessian, v);
+            let diagonal = tree_inverse_column(&model, &normal.hessian, v)[0];
             assert!((diagonal - unit[v]).abs() <= 1e-9 * unit[v].abs(), "{v}");
         }
         let mut singular = [[0.0; DEPTH]; VARS];

@@ -226,54 +226,125 @@ fn walk_with_seed21_recovers_the_joints_it_sees() {
     );
 }
 
-/// A CMU golf swing (64_04, 120 Hz) retargeted onto the person: the first 2 s, gait2354.
-#[test]
-fn golf_swing_with_gait2354() {
-    use Joint::*;
-    let Some(path) = e2e::fixture("mocap/cmu-64_04-golf-swing.bvh") else {
+/// A CMU capture retargeted onto the person (its first `frames`, at its own rate), its
+/// virtual markers with the same noise and drops, solved back: every frame solved, the marker
+/// RMS within `bound` × the noise, no limit violated, each joint as `expected`.
+fn check_capture(fixture: &str, frames: u64, set_name: &str, bound: f64, expected: Expected) {
+    let Some(path) = e2e::fixture(fixture) else {
         return;
     };
     let (profile, body) = person();
     let bvh = mocap::read_file(&path).expect("read");
     let map = mocap::JointMap::detect(bvh.skeleton()).expect("map");
-    let clip = mocap::retarget(&bvh, map, &body, "golf")
+    let clip = mocap::retarget(&bvh, map, &body, fixture)
         .expect("retarget")
         .clip;
     let rate = clip.frame_rate.unwrap_or(120);
-    let truth: Vec<Pose> = (0..clip.frame_count(rate, 1).min(240))
+    let truth: Vec<Pose> = (0..clip.frame_count(rate, 1).min(frames))
         .map(|f| inside_every_range(clip.sample_frame(f, rate), &profile.limits))
         .collect();
-    let set = MarkerSet::named_or_file("gait2354").expect("set");
+    let set = MarkerSet::named_or_file(set_name).expect("set");
     let noisy = record(&body, &set, &truth, f64::from(rate), 0.005, 0.10, 5);
     let solution =
         solve_trial(&body, &profile.limits, &set, &noisy.markers, |_| {}).expect("solve");
     let solved: Vec<Pose> = solution.states.iter().map(|s| s.to_pose()).collect();
     let summary = &solution.report.summary;
+    let name = format!("{fixture} {set_name}");
     eprintln!(
-        "golf gait2354: marker RMS {:.2} mm for noise {:.2} mm",
+        "{name}: marker RMS {:.2} mm for noise {:.2} mm, {} frames at {rate} Hz",
         summary.rms_m * 1e3,
-        noisy.noise_rms * 1e3
+        noisy.noise_rms * 1e3,
+        truth.len()
     );
+    expected.check(&name, &joint_rms(&truth, &solved));
     assert_eq!(summary.frames_failed, 0);
-    assert!(summary.rms_m <= 1.2 * noisy.noise_rms);
-    Expected {
-        ceiling: 2.0,
-        own: &[
-            // At the top of the backswing the lead shoulder sits on three bounds, its x and
-            // z axes 20° apart: each is uncertain alone, and smoothing rounds the corner the
-            // truth turns there (docs/ik.md).
-            (LShoulder, 6.5),
-            (RShoulder, 2.5),
-            (Waist, 3.0),
-            (Chest, 3.5),
-        ],
-        // gait2354 has no marker on the hands or the toes.
-        unseen: &[LWrist, RWrist, LToe, RToe],
-    }
-    .check("golf", &joint_rms(&truth, &solved));
+    assert!(
+        summary.rms_m <= bound * noisy.noise_rms,
+        "{name}: marker RMS {} vs noise {}",
+        summary.rms_m,
+        noisy.noise_rms
+    );
     for pose in &solved {
         assert_eq!(profile.limits.violated_by(pose).count(), 0);
     }
+}
+
+/// A CMU golf swing (64_04, 120 Hz): the first 2 s, gait2354.
+#[test]
+fn golf_swing_with_gait2354() {
+    use Joint::*;
+    check_capture(
+        "mocap/cmu-64_04-golf-swing.bvh",
+        240,
+        "gait2354",
+        1.2,
+        Expected {
+            ceiling: 2.0,
+            own: &[
+                // At the top of the backswing the lead shoulder sits on three bounds, its x
+                // and z axes 20° apart, and the truth, held inside them, turns a corner that
+                // smoothing rounds off (docs/ik.md).
+                (LShoulder, 3.5),
+                // The trunk's turn splits between waist and chest with no marker between them.
+                (Waist, 3.0),
+                (Chest, 3.5),
+            ],
+            // gait2354 has no marker on the hands or the toes.
+            unseen: &[LWrist, RWrist, LToe, RToe],
+        },
+    );
+}
+
+/// A CMU walk (07_01, 120 Hz, 2.6 s), gait2354.
+#[test]
+fn cmu_walk_with_gait2354() {
+    use Joint::*;
+    check_capture(
+        "mocap/cmu-07_01-walk.bvh",
+        u64::MAX,
+        "gait2354",
+        1.2,
+        Expected {
+            ceiling: 2.0,
+            // What the arms reach: an upper arm's twist and the forearm's turn are read
+            // together from few markers (docs/ik.md).
+            own: &[
+                (LShoulder, 3.2),
+                (RShoulder, 2.7),
+                (LElbow, 3.2),
+                (RElbow, 3.2),
+            ],
+            unseen: &[LWrist, RWrist, LToe, RToe],
+        },
+    );
+}
+
+/// The same walk with seed21: one marker a segment on the arms, which hang far from standing
+/// in this capture; the marker RMS is 1.22× the noise, over the 1.2× (docs/ik.md).
+#[test]
+fn cmu_walk_with_seed21() {
+    use Joint::*;
+    check_capture(
+        "mocap/cmu-07_01-walk.bvh",
+        u64::MAX,
+        "seed21",
+        1.25,
+        Expected {
+            ceiling: 2.0,
+            own: &[
+                (LShoulder, 12.0),
+                (RShoulder, 7.0),
+                (LElbow, 9.0),
+                (RElbow, 4.5),
+                (LWrist, 5.0),
+                (RAnkle, 4.5),
+                (LAnkle, 4.0),
+                (LHip, 3.0),
+                (RHip, 2.5),
+            ],
+            unseen: &[LToe, RToe],
+        },
+    );
 }
 
 /// OpenSim's walk after fitting from its static trial: the figures docs/ik.md reports.
