@@ -227,9 +227,17 @@ fn walk_with_seed21_recovers_the_joints_it_sees() {
 }
 
 /// A CMU capture retargeted onto the person (its first `frames`, at its own rate), its
-/// virtual markers with the same noise and drops, solved back: every frame solved, the marker
-/// RMS within `bound` × the noise, no limit violated, each joint as `expected`.
-fn check_capture(fixture: &str, frames: u64, set_name: &str, bound: f64, expected: Expected) {
+/// virtual markers with the same noise and drops, low-passed at `filter` Hz if given
+/// (`ik --filter`), solved back: every frame solved, the marker RMS within `bound` × the noise,
+/// no limit violated, each joint as `expected`.
+fn check_capture(
+    fixture: &str,
+    frames: u64,
+    set_name: &str,
+    filter: Option<f64>,
+    bound: f64,
+    expected: Expected,
+) {
     let Some(path) = e2e::fixture(fixture) else {
         return;
     };
@@ -245,11 +253,14 @@ fn check_capture(fixture: &str, frames: u64, set_name: &str, bound: f64, expecte
         .collect();
     let set = MarkerSet::named_or_file(set_name).expect("set");
     let noisy = record(&body, &set, &truth, f64::from(rate), 0.005, 0.10, 5);
-    let solution =
-        solve_trial(&body, &profile.limits, &set, &noisy.markers, |_| {}).expect("solve");
+    let measured = match filter {
+        Some(hz) => markers::low_passed(&noisy.markers, hz).expect("cutoff"),
+        None => noisy.markers.clone(),
+    };
+    let solution = solve_trial(&body, &profile.limits, &set, &measured, |_| {}).expect("solve");
     let solved: Vec<Pose> = solution.states.iter().map(|s| s.to_pose()).collect();
     let summary = &solution.report.summary;
-    let name = format!("{fixture} {set_name}");
+    let name = format!("{fixture} {set_name} filter {filter:?}");
     eprintln!(
         "{name}: marker RMS {:.2} mm for noise {:.2} mm, {} frames at {rate} Hz",
         summary.rms_m * 1e3,
@@ -277,6 +288,7 @@ fn golf_swing_with_gait2354() {
         "mocap/cmu-64_04-golf-swing.bvh",
         240,
         "gait2354",
+        None,
         1.2,
         Expected {
             ceiling: 2.0,
@@ -303,6 +315,7 @@ fn cmu_walk_with_gait2354() {
         "mocap/cmu-07_01-walk.bvh",
         u64::MAX,
         "gait2354",
+        None,
         1.2,
         Expected {
             ceiling: 2.0,
@@ -319,6 +332,39 @@ fn cmu_walk_with_gait2354() {
     );
 }
 
+/// The golf swing and the CMU walk with the markers low-passed at 12 Hz first (`ik --filter
+/// 12`): every joint gait2354 sees within 2° but the golf's lead shoulder at the top of the
+/// backswing, and the walk's left shoulder just over (2.03°).
+#[test]
+fn captures_low_passed_at_12_hz_with_gait2354() {
+    use Joint::*;
+    let unseen = &[LWrist, RWrist, LToe, RToe];
+    check_capture(
+        "mocap/cmu-64_04-golf-swing.bvh",
+        240,
+        "gait2354",
+        Some(12.0),
+        1.2,
+        Expected {
+            ceiling: 2.0,
+            own: &[(LShoulder, 3.0)],
+            unseen,
+        },
+    );
+    check_capture(
+        "mocap/cmu-07_01-walk.bvh",
+        u64::MAX,
+        "gait2354",
+        Some(12.0),
+        1.2,
+        Expected {
+            ceiling: 2.0,
+            own: &[(LShoulder, 2.1)],
+            unseen,
+        },
+    );
+}
+
 /// The same walk with seed21: one marker a segment on the arms, which hang far from standing
 /// in this capture; the marker RMS is 1.22× the noise, over the 1.2× (docs/ik.md).
 #[test]
@@ -328,6 +374,7 @@ fn cmu_walk_with_seed21() {
         "mocap/cmu-07_01-walk.bvh",
         u64::MAX,
         "seed21",
+        None,
         1.25,
         Expected {
             ceiling: 2.0,
