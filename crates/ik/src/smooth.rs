@@ -13,7 +13,7 @@ use body::JOINT_COUNT;
 use glam::{DVec3, Vec3};
 
 /// The lowest cutoff frequency the smoothing may take an angle to, Hz.
-pub const MIN_CUTOFF_HZ: f64 = 1.0;
+pub const MIN_CUTOFF_HZ: f64 = 1.25;
 /// The time over which the track's second differences are measured, seconds.
 pub const STRIDE_S: f64 = 0.1;
 /// The true second differences are taken to be at least those of this angular acceleration,

@@ -212,13 +212,13 @@ fn walk_with_seed21_recovers_the_joints_it_sees() {
             ceiling: 2.0,
             own: &[
                 (LShoulder, 4.5),
-                (RShoulder, 4.5),
+                (RShoulder, 3.5),
                 (LElbow, 6.0),
                 (RElbow, 6.0),
-                (LWrist, 5.0),
-                (RWrist, 5.0),
+                (LWrist, 4.6),
+                (RWrist, 4.0),
                 (LAnkle, 4.0),
-                (RAnkle, 4.0),
+                (RAnkle, 3.2),
             ],
             // seed21 has no marker beyond the ball of the foot.
             unseen: &[LToe, RToe],
@@ -299,7 +299,7 @@ fn golf_swing_with_gait2354() {
                 (LShoulder, 3.5),
                 // The trunk's turn splits between waist and chest with no marker between them.
                 (Waist, 3.0),
-                (Chest, 3.5),
+                (Chest, 3.0),
             ],
             // gait2354 has no marker on the hands or the toes.
             unseen: &[LWrist, RWrist, LToe, RToe],
@@ -321,12 +321,7 @@ fn cmu_walk_with_gait2354() {
             ceiling: 2.0,
             // What the arms reach: an upper arm's twist and the forearm's turn are read
             // together from few markers (docs/ik.md).
-            own: &[
-                (LShoulder, 3.2),
-                (RShoulder, 2.7),
-                (LElbow, 3.2),
-                (RElbow, 3.2),
-            ],
+            own: &[(LShoulder, 3.2), (RShoulder, 2.4), (RElbow, 2.3)],
             unseen: &[LWrist, RWrist, LToe, RToe],
         },
     );
@@ -366,7 +361,7 @@ fn captures_low_passed_at_12_hz_with_gait2354() {
 }
 
 /// The same walk with seed21: one marker a segment on the arms, which hang far from standing
-/// in this capture; the marker RMS is 1.22× the noise, over the 1.2× (docs/ik.md).
+/// in this capture (docs/ik.md).
 #[test]
 fn cmu_walk_with_seed21() {
     use Joint::*;
@@ -375,19 +370,19 @@ fn cmu_walk_with_seed21() {
         u64::MAX,
         "seed21",
         None,
-        1.25,
+        1.2,
         Expected {
             ceiling: 2.0,
             own: &[
                 (LShoulder, 12.0),
-                (RShoulder, 7.0),
-                (LElbow, 9.0),
-                (RElbow, 4.5),
-                (LWrist, 5.0),
-                (RAnkle, 4.5),
-                (LAnkle, 4.0),
-                (LHip, 3.0),
-                (RHip, 2.5),
+                (RShoulder, 6.0),
+                (LElbow, 9.5),
+                (RElbow, 4.2),
+                (LWrist, 5.2),
+                (RAnkle, 3.5),
+                (LAnkle, 3.5),
+                (LHip, 2.7),
+                (RHip, 2.4),
             ],
             unseen: &[LToe, RToe],
         },
