@@ -4,8 +4,9 @@
 //! frames is smoothed, each frame weighted by how well its markers determine that angle (the
 //! inverse of its variance, [`Solver::variances`]), with a penalty on its angular
 //! acceleration: the less an angle is determined, the lower the frequencies kept. Each frame
-//! is then solved again with a prior toward its smoothed angles, so every frame still ends
-//! inside every range (the bounds are the solver's, nothing is clamped).
+//! is then solved again with a prior toward what the other frames say of its angles (the
+//! smoothed track with its own markers' share taken out, which its solve puts back), so every
+//! frame still ends inside every range (the bounds are the solver's, nothing is clamped).
 
 use crate::model::State;
 use crate::solver::{Outcome, Prior, Settings, Solver};
