@@ -55,7 +55,8 @@ fn main() {
     let set = MarkerSet::named_or_file("gait2354").expect("set");
     let standing = markers::read_file(&dir.join("subject01_static.trc"), None).expect("static");
     let stature = ik::stature_from(&set, &standing).expect("head markers");
-    let profile = Profile::from_stature(stature, "subject01").expect("profile");
+    let table = Profile::from_stature(stature, "subject01").expect("profile");
+    let profile = ik::fit_size(&table, &set, &standing).expect("segments");
     let body = Body::new(profile.size.clone());
     let fitted = ik::fit_markers(&body, &profile.limits, &set, &standing).expect("fit");
     let walk = markers::read_file(&dir.join("subject01_walk1.trc"), None).expect("walk");
