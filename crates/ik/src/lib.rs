@@ -14,4 +14,4 @@ pub mod trial;
 pub use fit::{fit_markers, fit_size, stature_from, FitError};
 pub use model::{Model, State, VARS};
 pub use solver::{Outcome, Prior, Settings, Solver};
-pub use trial::{solve_trial, FrameReport, IkError, Report, Solution, Status, Summary};
+pub use trial::{solve_trial, FrameReport, IkError, Report, Solution, Status, Summary, PASSES};

@@ -140,7 +140,8 @@ fn marker_noise(
     }
 }
 
-/// Smooths the solved frames' joint angles and solves each again toward them.
+/// Smooths the solved frames' joint angles and solves each again toward them; `progress` is
+/// told each frame solved again, as `frames + f`.
 pub fn smooth(
     solver: &mut Solver,
     measured: &[Vec<Vec3>],
@@ -148,6 +149,7 @@ pub fn smooth(
     outcomes: &mut [Option<Outcome>],
     rate: f64,
     settings: &Settings,
+    progress: &mut impl FnMut(usize),
 ) {
     // Fewer than three frames have no acceleration to weigh.
     if states.len() < 3 || !(rate.is_finite() && rate > 0.0) {
@@ -187,6 +189,7 @@ pub fn smooth(
         }
     }
     for f in 0..states.len() {
+        progress(states.len() + f);
         let (Some(mut state), Some(before)) = (states[f], outcomes[f]) else {
             continue;
         };

@@ -155,8 +155,11 @@ fn from_heading(solver: &mut Solver, measured: &[Vec3], quarter: u8) -> (State, 
     (state, outcome)
 }
 
+/// How many times [`solve_trial`] solves each frame: on its own, then smoothed over time.
+pub const PASSES: usize = 2;
+
 /// Solves every frame of `file` on `body` with the set's markers, joint limits as bounds.
-/// `progress` is told each frame done.
+/// `progress` is told each step done, `pass × frames + frame`, [`PASSES`] × frames steps in all.
 pub fn solve_trial(
     body: &Body,
     limits: &JointLimits,
@@ -224,6 +227,7 @@ pub fn solve_trial(
         &mut outcomes,
         file.rate,
         &settings,
+        &mut progress,
     );
     let states = filled(&states);
     let report = report(&model, set, file, &measured, &states, &outcomes, unmatched);

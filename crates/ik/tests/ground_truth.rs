@@ -538,7 +538,11 @@ fn frames_with_too_few_markers_are_interpolated_and_marked() {
         }
     }
     let sparse = Markers::new(clean.names.clone(), 20.0, clean.times.clone(), positions);
-    let solution = solve_trial(&body, &profile.limits, &set, &sparse, |_| {}).expect("solve");
+    let mut steps = Vec::new();
+    let solution =
+        solve_trial(&body, &profile.limits, &set, &sparse, |s| steps.push(s)).expect("solve");
+    // Progress counts every frame of both passes, the one left out included, in order.
+    assert_eq!(steps, (0..ik::PASSES * 10).collect::<Vec<_>>());
     let frames = &solution.report.frames;
     assert_eq!(frames[4].status, Status::Interpolated);
     assert_eq!(solution.report.summary.frames_interpolated, 1);

@@ -101,7 +101,7 @@ pub fn run(args: IkArgs) -> anyhow::Result<()> {
         Some(hz) => markers::low_passed(&file, hz).context("--filter")?,
         None => file,
     };
-    let bar = crate::render_cmd::progress_bar(file.frame_count() as u64);
+    let bar = crate::render_cmd::progress_bar((ik::PASSES * file.frame_count()) as u64);
     let started = std::time::Instant::now();
     let solution = ik::solve_trial(&body, &profile.limits, &set, &file, |_| bar.inc(1))
         .with_context(|| format!("{}", args.markers.display()))?;
