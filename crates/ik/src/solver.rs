@@ -531,17 +531,18 @@ mod tests {
         (model, state, measured)
     }
 
-    #[test]
-    fn the_moments_give_the_jacobians_normal_equations() {
+    /// [`problem`]'s normal equations with a prior toward standing of `prior_weight`.
+    fn linearised(prior_weight: f64) -> (Model, State, Vec<Vec3>, Normal) {
         let (model, state, measured) = problem();
         let mut normal = Normal::zero();
-        linearise(
-            &model,
-            &state,
-            &measured,
-            &Prior::standing(0.0),
-            &mut normal,
-        );
+        let prior = Prior::standing(prior_weight);
+        linearise(&model, &state, &measured, &prior, &mut normal);
+        (model, state, measured, normal)
+    }
+
+    #[test]
+    fn the_moments_give_the_jacobians_normal_equations() {
+        let (model, state, measured, normal) = linearised(0.0);
         let frames = model.forward(&state);
         let twists = model.twists(&frames);
         // JᵀWJ and JᵀW r marker by marker, every solved variable's column.
@@ -584,15 +585,7 @@ mod tests {
 
     #[test]
     fn the_tree_factorisation_solves_the_normal_equations() {
-        let (model, state, measured) = problem();
-        let mut normal = Normal::zero();
-        linearise(
-            &model,
-            &state,
-            &measured,
-            &Prior::standing(1e-7),
-            &mut normal,
-        );
+        let (model, _, _, mut normal) = linearised(1e-7);
         let original = normal.clone();
         let mut x = normal.gradient;
         assert!(tree_solve(&model, &mut normal.hessian, &mut x));
