@@ -7,41 +7,16 @@
 //!
 //! Run: `cargo bench -p render --bench skin_pair` (on lavapipe: VK_DRIVER_FILES=…lvp_icd…).
 
-use body::{Body, Part, Profile, Shape as BodyShape};
+use body::{Body, Part, Profile};
 use criterion::Criterion;
 use render::{
-    Context, ContextOptions, OffscreenOptions, OffscreenRenderer, Output, Primitive, Scene, Shape,
-    SkinnedDraw, SkinnedMesh, SkinnedMeshData, StereoCamera,
+    Context, ContextOptions, OffscreenOptions, OffscreenRenderer, Output, Scene, SkinnedDraw,
+    SkinnedMesh, SkinnedMeshData, StereoCamera,
 };
 
 const WIDTH: u32 = 1280;
 const HEIGHT: u32 = 720;
-/// One walk cycle at the seed's 20 frames per key interval.
-const FRAMES: u64 = 160;
 const COLOR: [f32; 4] = [0.62, 0.33, 0.22, 1.0];
-
-fn mannequin_scenes(body: &Body) -> Vec<Scene> {
-    let clip = animation::Clip::seed_walk();
-    (0..FRAMES)
-        .map(|frame| {
-            let posed = body.pose(&clip.sample_frame(frame, 20));
-            Scene {
-                primitives: body
-                    .place_primitives(&posed)
-                    .map(|p| Primitive {
-                        shape: match p.shape {
-                            BodyShape::Box => Shape::Box,
-                            BodyShape::Sphere => Shape::Sphere,
-                        },
-                        transform: p.transform.into(),
-                        color: COLOR,
-                    })
-                    .collect(),
-                ..Scene::default()
-            }
-        })
-        .collect()
-}
 
 fn skin_scenes(ctx: &Context, body: &Body) -> Vec<Scene> {
     let mesh = skin::skin_mesh(body);
@@ -84,6 +59,9 @@ fn skin_scenes(ctx: &Context, body: &Body) -> Vec<Scene> {
 #[path = "support/cpu_time.rs"]
 mod cpu_time;
 use cpu_time::cpu_seconds;
+#[path = "support/walk.rs"]
+mod walk;
+use walk::{mannequin_walk, FRAMES};
 
 fn main() {
     let ctx = Context::new(&ContextOptions::default()).expect("a Vulkan device");
@@ -93,7 +71,7 @@ fn main() {
         ..StereoCamera::default()
     };
     let looks = [
-        ("mannequin", mannequin_scenes(&body)),
+        ("mannequin", mannequin_walk(&body, COLOR)),
         ("skin", skin_scenes(&ctx, &body)),
     ];
     let mut renderer = OffscreenRenderer::new(

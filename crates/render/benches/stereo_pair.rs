@@ -10,42 +10,11 @@
 
 use criterion::Criterion;
 use render::{
-    Context, ContextOptions, OffscreenOptions, OffscreenRenderer, Output, Primitive, Scene, Shape,
-    StereoCamera,
+    Context, ContextOptions, OffscreenOptions, OffscreenRenderer, Output, Scene, StereoCamera,
 };
 
 const WIDTH: u32 = 1280;
 const HEIGHT: u32 = 720;
-/// One walk cycle at the seed's 20 frames per key interval.
-const FRAMES: u64 = 160;
-
-/// The walk's frames as scenes (one colour per shape: colours cost nothing here).
-fn walk_scenes() -> Vec<Scene> {
-    let body = body::Body::new(body::Profile::default().size);
-    let clip = animation::Clip::seed_walk();
-    (0..FRAMES)
-        .map(|frame| {
-            let posed = body.pose(&clip.sample_frame(frame, 20));
-            Scene {
-                primitives: body
-                    .place_primitives(&posed)
-                    .map(|p| {
-                        let shape = match p.shape {
-                            body::Shape::Box => Shape::Box,
-                            body::Shape::Sphere => Shape::Sphere,
-                        };
-                        Primitive {
-                            shape,
-                            transform: p.transform.into(),
-                            color: [0.6, 0.3, 0.1, 1.0],
-                        }
-                    })
-                    .collect(),
-                ..Scene::default()
-            }
-        })
-        .collect()
-}
 
 /// What one benchmark renders.
 struct Case {
@@ -103,11 +72,17 @@ impl Case {
 #[path = "support/cpu_time.rs"]
 mod cpu_time;
 use cpu_time::cpu_seconds;
+#[path = "support/walk.rs"]
+mod walk;
+use walk::mannequin_walk;
 
 fn main() {
     let ctx = Context::new(&ContextOptions::default()).expect("a Vulkan device");
     let camera = StereoCamera::default();
-    let scenes = walk_scenes();
+    let scenes = mannequin_walk(
+        &body::Body::new(body::Profile::default().size),
+        [0.6, 0.3, 0.1, 1.0],
+    );
     let nothing = Scene {
         primitives: Vec::new(),
         floor: None,
