@@ -360,64 +360,30 @@ impl Renderer {
         let layers = target.layers();
         // SAFETY: `cmd` is recording (the caller's contract); all handles are alive.
         unsafe {
+            let instance_reads = (
+                vk::PipelineStageFlags2::VERTEX_ATTRIBUTE_INPUT,
+                vk::AccessFlags2::VERTEX_ATTRIBUTE_READ,
+            );
             if !data.is_empty() {
-                // Earlier frames' vertex reads finish before the new instances land.
-                memory_barrier(
+                update_between_reads(
                     device,
                     cmd,
-                    (
-                        vk::PipelineStageFlags2::VERTEX_ATTRIBUTE_INPUT,
-                        vk::AccessFlags2::VERTEX_ATTRIBUTE_READ,
-                    ),
-                    (
-                        vk::PipelineStageFlags2::ALL_TRANSFER,
-                        vk::AccessFlags2::TRANSFER_WRITE,
-                    ),
-                );
-                device.cmd_update_buffer(cmd, self.instances.buffer, 0, as_bytes(&data));
-                memory_barrier(
-                    device,
-                    cmd,
-                    (
-                        vk::PipelineStageFlags2::ALL_TRANSFER,
-                        vk::AccessFlags2::TRANSFER_WRITE,
-                    ),
-                    (
-                        vk::PipelineStageFlags2::VERTEX_ATTRIBUTE_INPUT,
-                        vk::AccessFlags2::VERTEX_ATTRIBUTE_READ,
-                    ),
+                    self.instances.buffer,
+                    as_bytes(&data),
+                    instance_reads,
                 );
             }
+            let joint_reads = (
+                vk::PipelineStageFlags2::VERTEX_SHADER,
+                vk::AccessFlags2::UNIFORM_READ,
+            );
             if !joint_blocks.is_empty() {
-                memory_barrier(
+                update_between_reads(
                     device,
-                    cmd,
-                    (
-                        vk::PipelineStageFlags2::VERTEX_SHADER,
-                        vk::AccessFlags2::UNIFORM_READ,
-                    ),
-                    (
-                        vk::PipelineStageFlags2::ALL_TRANSFER,
-                        vk::AccessFlags2::TRANSFER_WRITE,
-                    ),
-                );
-                device.cmd_update_buffer(
                     cmd,
                     self.skinned.joints.buffer,
-                    0,
                     as_bytes(&joint_blocks),
-                );
-                memory_barrier(
-                    device,
-                    cmd,
-                    (
-                        vk::PipelineStageFlags2::ALL_TRANSFER,
-                        vk::AccessFlags2::TRANSFER_WRITE,
-                    ),
-                    (
-                        vk::PipelineStageFlags2::VERTEX_SHADER,
-                        vk::AccessFlags2::UNIFORM_READ,
-                    ),
+                    joint_reads,
                 );
             }
             transition(device, cmd, &begin_transitions(target));
@@ -840,6 +806,31 @@ unsafe fn memory_barrier(
     let dependency = vk::DependencyInfo::default().memory_barriers(&barrier);
     // SAFETY: per this function's contract.
     unsafe { device.cmd_pipeline_barrier2(cmd, &dependency) };
+}
+
+/// Writes `bytes` at the start of `buffer` within the command buffer: earlier frames' `reads`
+/// finish before the write lands, and this frame's reads see it.
+///
+/// # Safety
+/// `cmd` is recording outside a render pass; `buffer` is alive, at least `bytes` long and
+/// usable as a transfer destination; `bytes` is at most 65,536 long and a multiple of 4.
+unsafe fn update_between_reads(
+    device: &ash::Device,
+    cmd: vk::CommandBuffer,
+    buffer: vk::Buffer,
+    bytes: &[u8],
+    reads: (vk::PipelineStageFlags2, vk::AccessFlags2),
+) {
+    let write = (
+        vk::PipelineStageFlags2::ALL_TRANSFER,
+        vk::AccessFlags2::TRANSFER_WRITE,
+    );
+    // SAFETY: per this function's contract.
+    unsafe {
+        memory_barrier(device, cmd, reads, write);
+        device.cmd_update_buffer(cmd, buffer, 0, bytes);
+        memory_barrier(device, cmd, write, reads);
+    }
 }
 
 /// The sRGB-encoded colour for a linear RGBA clear colour (alpha stays linear).
