@@ -182,16 +182,13 @@ impl SkinSurface {
         ground: Ground,
         paint: impl Fn(Part) -> [f32; 4],
     ) -> SkinnedDraw {
-        let motions = match ground {
+        let (motions, bounds) = match ground {
             Ground::Contact => skin::ground(&self.skin.mesh, &self.skin.bind, posed),
-            Ground::Capture => skin::joint_motions(&self.skin.bind, posed),
+            Ground::Capture => {
+                let motions = skin::joint_motions(&self.skin.bind, posed);
+                (motions, skin::bounds(&self.skin.mesh, &motions))
+            }
         };
-        let (positions, _) = skin::deform(&self.skin.mesh, &motions);
-        let bounds = positions
-            .iter()
-            .fold([Vec3::MAX, Vec3::MIN], |[lo, hi], p| {
-                [lo.min(*p), hi.max(*p)]
-            });
         SkinnedDraw {
             mesh: gpu.clone(),
             motions: motions.iter().map(|m| m.to_array()).collect(),

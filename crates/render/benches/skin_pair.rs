@@ -36,13 +36,7 @@ fn skin_scenes(ctx: &Context, body: &Body) -> Vec<Scene> {
     (0..FRAMES)
         .map(|frame| {
             let mut posed = body.pose(&clip.sample_frame(frame, 20));
-            let motions = skin::ground(&mesh, &bind, &mut posed);
-            let (positions, _) = skin::deform(&mesh, &motions);
-            let bounds = positions
-                .iter()
-                .fold([glam::Vec3::MAX, glam::Vec3::MIN], |[lo, hi], p| {
-                    [lo.min(*p), hi.max(*p)]
-                });
+            let (motions, bounds) = skin::ground(&mesh, &bind, &mut posed);
             Scene {
                 skinned: vec![SkinnedDraw {
                     mesh: gpu.clone(),

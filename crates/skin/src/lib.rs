@@ -29,7 +29,7 @@ mod surface;
 
 pub use mannequin::mannequin_mesh;
 pub use mesh::{bind_pose, SkinnedMesh, JOINT_COUNT};
-pub use skinning::{blend, deform, ground, joint_motions, lowest_point, DualQuat};
+pub use skinning::{blend, bounds, deform, ground, joint_motions, DualQuat};
 pub use surface::skin_mesh;
 
 #[cfg(test)]

@@ -86,29 +86,32 @@ pub fn deform(mesh: &SkinnedMesh, motions: &[DualQuat; JOINT_COUNT]) -> (Vec<Vec
         .unzip()
 }
 
-/// The lowest y of the deformed mesh: its lowest vertex, as drawn.
-pub fn lowest_point(mesh: &SkinnedMesh, motions: &[DualQuat; JOINT_COUNT]) -> f32 {
+/// The box holding the deformed mesh (lowest corner, highest corner), as drawn.
+pub fn bounds(mesh: &SkinnedMesh, motions: &[DualQuat; JOINT_COUNT]) -> [Vec3; 2] {
     (0..mesh.vertex_count())
         .map(|v| {
             let m = blend(motions, mesh.joints[v], mesh.weights[v]);
-            m.transform_point(Vec3::from(mesh.positions[v])).y
+            m.transform_point(Vec3::from(mesh.positions[v]))
         })
-        .fold(f32::MAX, f32::min)
+        .fold([Vec3::MAX, Vec3::MIN], |[lo, hi], p| [lo.min(p), hi.max(p)])
 }
 
 /// Lifts (or lowers) a posed body so the mesh deformed by it rests on y = 0, as
 /// `Ground::Contact` does for the mannequin's shapes; returns the joints' motions for the
-/// grounded pose. `posed.min_y` becomes the drawn surface's lowest point (0, to rounding).
+/// grounded pose and the grounded surface's [`bounds`]. `posed.min_y` becomes the drawn
+/// surface's lowest point, 0.
 pub fn ground(
     mesh: &SkinnedMesh,
     bind: &PosedBody,
     posed: &mut PosedBody,
-) -> [DualQuat; JOINT_COUNT] {
-    let lowest = lowest_point(mesh, &joint_motions(bind, posed));
-    lift(posed, -lowest);
-    let motions = joint_motions(bind, posed);
-    posed.min_y = lowest_point(mesh, &motions);
-    motions
+) -> ([DualQuat; JOINT_COUNT], [Vec3; 2]) {
+    let [lo, hi] = bounds(mesh, &joint_motions(bind, posed));
+    // Every joint moved by the same lift moves the blended surface by it too: one pass over
+    // the vertices is enough.
+    let lift_by = Vec3::new(0.0, -lo.y, 0.0);
+    lift(posed, lift_by.y);
+    posed.min_y = 0.0;
+    (joint_motions(bind, posed), [lo + lift_by, hi + lift_by])
 }
 
 fn lift(posed: &mut PosedBody, dy: f32) {
@@ -318,7 +321,7 @@ mod tests {
         let clip = animation::Clip::seed_walk();
         for frame in [0, 37, 90] {
             let mut posed = case.body.pose(&clip.sample_frame(frame, 20));
-            let motions = ground(&case.mesh, &bind, &mut posed);
+            let (motions, _) = ground(&case.mesh, &bind, &mut posed);
             let (positions, _) = deform(&case.mesh, &motions);
             let lowest = positions.iter().map(|p| p.y).fold(f32::MAX, f32::min);
             assert!(
