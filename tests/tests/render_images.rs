@@ -5,28 +5,37 @@
 
 mod render_support;
 
+use std::path::{Path, PathBuf};
+
 use render_support::{compare_with_reference, read_png, render};
 
 const SIZE: &str = "240x160";
+/// A pose's name, its frame of the walk and the view's turn (degrees), as given on the command line.
+type Pose = (&'static str, &'static str, &'static str);
 /// Two poses: the initial pose and mid-stride with a turn, so the stride shows in depth.
-const POSES: [(&str, &str, &str); 2] = [("f0", "0", "0"), ("f50", "50", "30")];
+const POSES: [Pose; 2] = [("f0", "0", "0"), ("f50", "50", "30")];
 /// Each look and the prefix of its reference images.
 const LOOKS: [(&str, &str); 2] = [("mannequin", "render-"), ("skin", "render-skin-")];
+
+/// Renders `pose` in `stereo` mode and `look` into `dir`; returns the `--out` path.
+fn render_pose(dir: &Path, stereo: &str, look: &str, (name, frame, turn): Pose) -> PathBuf {
+    let out = dir.join(format!("{look}-{stereo}-{name}.png"));
+    render(
+        &[
+            "--stereo", stereo, "--size", SIZE, "--frame", frame, "--turn", turn, "--look", look,
+        ],
+        &out,
+    );
+    out
+}
 
 #[test]
 fn mono_matches_the_references() {
     let dir = tempfile::tempdir().unwrap();
     for (look, prefix) in LOOKS {
-        for (name, frame, turn) in POSES {
-            let out = dir.path().join(format!("{look}-mono-{name}.png"));
-            render(
-                &[
-                    "--stereo", "mono", "--size", SIZE, "--frame", frame, "--turn", turn, "--look",
-                    look,
-                ],
-                &out,
-            );
-            compare_with_reference(&out, &format!("{prefix}mono-{name}.png"));
+        for pose in POSES {
+            let out = render_pose(dir.path(), "mono", look, pose);
+            compare_with_reference(&out, &format!("{prefix}mono-{}.png", pose.0));
         }
     }
 }
@@ -35,15 +44,9 @@ fn mono_matches_the_references() {
 fn a_pair_matches_the_references() {
     let dir = tempfile::tempdir().unwrap();
     for (look, prefix) in LOOKS {
-        for (name, frame, turn) in POSES {
-            let out = dir.path().join(format!("{look}-pair-{name}.png"));
-            render(
-                &[
-                    "--stereo", "pair", "--size", SIZE, "--frame", frame, "--turn", turn, "--look",
-                    look,
-                ],
-                &out,
-            );
+        for pose in POSES {
+            let name = pose.0;
+            let out = render_pose(dir.path(), "pair", look, pose);
             assert!(!out.exists(), "a pair writes two files, not PATH itself");
             for eye in ["left", "right"] {
                 let path = dir.path().join(format!("{look}-pair-{name}-{eye}.png"));
@@ -56,24 +59,9 @@ fn a_pair_matches_the_references() {
 #[test]
 fn the_anaglyph_matches_the_references() {
     let dir = tempfile::tempdir().unwrap();
-    for (name, frame, turn) in POSES {
-        let out = dir.path().join(format!("anaglyph-{name}.png"));
-        render(
-            &[
-                "--stereo",
-                "anaglyph",
-                "--size",
-                SIZE,
-                "--frame",
-                frame,
-                "--turn",
-                turn,
-                "--look",
-                "mannequin",
-            ],
-            &out,
-        );
-        compare_with_reference(&out, &format!("render-anaglyph-{name}.png"));
+    for pose in POSES {
+        let out = render_pose(dir.path(), "anaglyph", "mannequin", pose);
+        compare_with_reference(&out, &format!("render-anaglyph-{}.png", pose.0));
     }
 }
 

@@ -4,7 +4,7 @@
 mod view_support;
 
 use serde_json::Value;
-use view_support::{body_rows, difference, read_png, view, view_ok};
+use view_support::{assert_only_refused, body_rows, difference, read_png, view, view_ok};
 
 fn write_script(dir: &std::path::Path, lines: &str) -> String {
     let path = dir.join("script.txt");
@@ -357,11 +357,11 @@ wait 2
         &["--script", &script, "--exit-after-frames", "40"],
         dir.path(),
     );
-    let errors = stats["script_errors"].as_array().unwrap();
-    assert_eq!(errors.len(), 1, "only `speed 3` is refused: {stats}");
-    assert!(
-        stderr.contains("`speed` expects a speed from 0.25 to 2"),
-        "{stderr}"
+    assert_only_refused(
+        &stats,
+        &stderr,
+        "speed 3",
+        "`speed` expects a speed from 0.25 to 2",
     );
     let at = read_png(&dir.path().join("at_1s.png"));
     let later = read_png(&dir.path().join("later.png"));
@@ -735,9 +735,7 @@ event nowhere
         ],
         dir.path(),
     );
-    let errors = stats["script_errors"].as_array().unwrap();
-    assert_eq!(errors.len(), 1, "only `event nowhere` is refused: {stats}");
-    assert!(stderr.contains("`event` expects an event"), "{stderr}");
+    assert_only_refused(&stats, &stderr, "event nowhere", "`event` expects an event");
     let shot = |name: &str| read_png(&dir.path().join(name));
     let (over, alone, beside, heat, impact) = (
         shot("over.png"),
@@ -912,11 +910,11 @@ look plastic
         &["--script", &script, "--exit-after-frames", "20"],
         dir.path(),
     );
-    let errors = stats["script_errors"].as_array().unwrap();
-    assert_eq!(errors.len(), 1, "only `look plastic` is refused: {stats}");
-    assert!(
-        stderr.contains("`look` expects skin or mannequin"),
-        "{stderr}"
+    assert_only_refused(
+        &stats,
+        &stderr,
+        "look plastic",
+        "`look` expects skin or mannequin",
     );
     let skin = read_png(&dir.path().join("skin.png"));
     let mannequin = read_png(&dir.path().join("mannequin.png"));

@@ -112,6 +112,14 @@ pub fn view_ok(args: &[&str], dir: &Path) -> (serde_json::Value, String) {
     (serde_json::from_str(&text).expect("stats are JSON"), stderr)
 }
 
+/// Asserts the script had exactly one line refused, `refused` (for the message), and that the
+/// viewer said `message` about it.
+pub fn assert_only_refused(stats: &serde_json::Value, stderr: &str, refused: &str, message: &str) {
+    let errors = stats["script_errors"].as_array().expect("script errors");
+    assert_eq!(errors.len(), 1, "only `{refused}` is refused: {stats}");
+    assert!(stderr.contains(message), "{stderr}");
+}
+
 /// An RGBA8 image.
 pub struct Image {
     pub width: u32,
