@@ -32,7 +32,7 @@ fn start_xvfb() -> String {
             continue;
         }
         let watchdog = format!(
-            "Xvfb :{number} -screen 0 1920x1080x24 -nolisten tcp & x=$!; \
+            "Xvfb :{number} -screen 0 1920x1080x24 -nolisten tcp -noreset & x=$!; \
              while kill -0 {} 2>/dev/null && kill -0 $x 2>/dev/null; do sleep 0.5; done; kill $x",
             std::process::id()
         );
